@@ -1,0 +1,362 @@
+"""``RemusTracking``: the paper's REMUS trajectory-tracking task as a Gymnasium environment.
+
+The env composes the vehicle model (:mod:`envs.remus`) and a reference trajectory
+(:mod:`envs.trajectories`); it knows nothing of learning. See ``docs/environment.md``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from envs.remus import INTEGRATORS, MAX_RUDDER, MAX_THRUST, RemusCoefficients, _integrate
+from envs.trajectories import PAPER_TASKS, InitialStateRanges, TrackingTask, Trajectory
+
+#: Normalisation bounds of (u, v, r), ours: u covers +-7.3 m/s (top speed at +-86 N), v and r
+#: cover the steady full-rudder turn at full thrust (v ~ 0.37 m/s, r ~ -1.0 rad/s) twice over.
+VELOCITY_BOUNDS = ((-8.0, 8.0), (-2.0, 2.0), (-2.0, 2.0))
+
+#: The physical envelope: beyond it (or on a non-finite state) the episode terminates with
+#: ``info["diverged"] = True``. Twice the top speed, ten times the fastest turn, 1 km off the path.
+ENVELOPE_SPEED = 15.0  # m/s, bound on |u| and |v|
+ENVELOPE_YAW_RATE = 10.0  # rad/s, bound on |r|
+ENVELOPE_DISTANCE = 1000.0  # m, bound on |e|
+
+
+def _wrap_angle(angle: float) -> float:
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+class RemusTrackingEnv(gym.Env):
+    """Track a reference trajectory with the underactuated REMUS AUV (Sections II, III and V).
+
+    - **Observation** (eq. 12): ``s_k = [x, y, psi, u, v, r, x_d(t_k), y_d(t_k), x_d(t_k+1), y_d(t_k+1)]``,
+      each mapped linearly from its bounds (:attr:`obs_low`, :attr:`obs_high`) to [-1, 1] and clipped.
+      psi is wrapped to [-pi, pi].
+    - **Action**: ``[thrust (N), rudder (rad)]`` in physical units, Box ``[-86, -0.2374] .. [86, 0.2374]``
+      by default; out-of-range values are saturated (eq. 3), non-finite ones raise ``ValueError``.
+    - **Reward** (eq. 14): ``r_{k+1} = -(e_k' e_k + tau_k' H tau_k)`` with ``e_k`` the position error
+      of the state the action was taken in and ``tau_k`` the saturated input.
+    - **Episode**: ``episode_steps`` control periods of ``Ts`` (1000 x 0.1 s, the paper's 100 s),
+      then ``truncated=True``. ``terminated=True`` only when the state leaves the physical envelope
+      (``info["diverged"]``).
+
+    ``info`` after ``step``: ``t`` and ``state`` (raw ``[x, y, psi, u, v, r]``) of the new state,
+    ``eta`` and ``phi`` (its two halves), ``reference`` (``d(t)`` at the new state),
+    ``tracking_error`` (``e_k``, the error the reward charged) and ``tracking_error_norm``,
+    ``tau`` (the saturated input applied) and ``diverged``.
+
+    :param trajectory: ``"RT1"``, ``"RT2"`` or a callable ``d(t) -> [x_d, y_d]``.
+    :param Ts: control period in seconds (the paper: 0.1).
+    :param episode_steps: control periods per episode (the paper: 1000).
+    :param H: control weight of eq. (14): a scalar ``h`` (``H = h I``) or a symmetric positive
+        semi-definite 2x2 matrix (the paper: 0.001).
+    :param thrust_bounds: ``(low, high)`` saturation of the thrust in N; the paper's (-86, 86)
+        by default, ``(0.0, 86.0)`` for a forward-only propeller.
+    :param max_rudder: rudder saturation in rad (the paper: 13.6 deg).
+    :param initial_state_ranges: ranges of the uniform initial state, a mapping with any of the keys
+        ``x, y, psi, u, v, r`` overriding the trajectory's defaults (the paper's for RT1 and RT2;
+        for a custom trajectory, the start position is ``d(0) +- 1 m``).
+    :param position_bounds: ``((x_min, x_max), (y_min, y_max))`` of the normalisation box;
+        defaults per trajectory (custom: the reference's range plus 20 m on every side).
+    :param integrator: ``"rk4"`` (default) or ``"euler"``; see :func:`envs.remus.integrate`.
+    :param substeps: integration substeps per control period (default 2; ``integrator="euler"``
+        with ``substeps=1`` is the paper's eq. 9-10).
+    :param coefficients: the vehicle's :class:`~envs.remus.RemusCoefficients` (the paper's by default).
+    :param render_mode: ``"rgb_array"`` or ``"human"``.
+    """
+
+    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 10}
+
+    def __init__(
+        self,
+        trajectory: str | Trajectory = "RT1",
+        Ts: float = 0.1,
+        episode_steps: int = 1000,
+        H: float | np.ndarray = 0.001,
+        thrust_bounds: tuple[float, float] = (-MAX_THRUST, MAX_THRUST),
+        max_rudder: float = MAX_RUDDER,
+        initial_state_ranges: Mapping[str, tuple[float, float]] | None = None,
+        position_bounds: tuple[tuple[float, float], tuple[float, float]] | None = None,
+        integrator: str = "rk4",
+        substeps: int = 2,
+        coefficients: RemusCoefficients | None = None,
+        render_mode: str | None = None,
+    ):
+        super().__init__()
+        if not (isinstance(Ts, (int, float)) and math.isfinite(Ts) and Ts > 0):
+            raise ValueError(f"Ts must be a positive finite number of seconds, got {Ts!r}")
+        if not (isinstance(episode_steps, (int, np.integer)) and episode_steps >= 1):
+            raise ValueError(f"episode_steps must be an integer >= 1, got {episode_steps!r}")
+        if integrator not in INTEGRATORS:
+            raise ValueError(f"integrator must be one of {INTEGRATORS}, got {integrator!r}")
+        if not (isinstance(substeps, (int, np.integer)) and substeps >= 1):
+            raise ValueError(f"substeps must be an integer >= 1, got {substeps!r}")
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
+        self.Ts = float(Ts)
+        self.episode_steps = int(episode_steps)
+        self.integrator = integrator
+        self.substeps = int(substeps)
+        self.coefficients = coefficients if coefficients is not None else RemusCoefficients()
+        self.render_mode = render_mode
+        self.H = self._check_H(H)
+
+        lo, hi = (float(b) for b in thrust_bounds)
+        if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi and hi > 0):
+            raise ValueError(f"thrust_bounds must be finite (low, high) with low < high and high > 0, got {thrust_bounds!r}")
+        if not (math.isfinite(max_rudder) and max_rudder > 0):
+            raise ValueError(f"max_rudder must be a positive finite angle in radians, got {max_rudder!r}")
+        self.action_space = spaces.Box(
+            low=np.array([lo, -max_rudder], dtype=np.float32), high=np.array([hi, max_rudder], dtype=np.float32)
+        )
+        self._thrust_low, self._thrust_high, self._rudder_max = lo, hi, float(max_rudder)
+        self._h = (float(self.H[0, 0]), float(self.H[0, 1]), float(self.H[1, 1]))
+        self._k_model = self.coefficients._scalar_constants
+
+        task = self._resolve_task(trajectory, initial_state_ranges, position_bounds)
+        self.trajectory_name = trajectory if isinstance(trajectory, str) else getattr(trajectory, "__name__", "custom")
+        self.reference = task.reference
+        self.initial_state_ranges = task.initial_state_ranges
+        self.position_bounds = task.position_bounds
+        # d_k for k = 0 .. episode_steps + 1: the observation at the last step needs d_{K+1}
+        self._ref = self._tabulate(task.reference, self.episode_steps + 2)
+        self._ref_list = [tuple(d) for d in self._ref.tolist()]
+
+        (xl, xh), (yl, yh) = self.position_bounds
+        vel = VELOCITY_BOUNDS
+        self.obs_low = np.array([xl, yl, -math.pi, vel[0][0], vel[1][0], vel[2][0], xl, yl, xl, yl])
+        self.obs_high = np.array([xh, yh, math.pi, vel[0][1], vel[1][1], vel[2][1], xh, yh, xh, yh])
+        self._obs_center = 0.5 * (self.obs_high + self.obs_low)
+        self._obs_half = 0.5 * (self.obs_high - self.obs_low)
+        self.observation_space = spaces.Box(-1.0, 1.0, shape=(10,), dtype=np.float32)
+
+        self._state: tuple[float, ...] = (0.0,) * 6
+        self._k = 0
+        self._path: list[tuple[float, float]] = []
+        self._fig = None
+
+    # ------------------------------------------------------------------ set-up helpers
+    @staticmethod
+    def _check_H(H: float | np.ndarray) -> np.ndarray:
+        H = np.asarray(H, dtype=np.float64)
+        if H.ndim == 0:
+            H = float(H) * np.eye(2)
+        if H.shape != (2, 2) or not np.all(np.isfinite(H)):
+            raise ValueError(f"H must be a finite scalar or 2x2 matrix, got shape {H.shape}")
+        if not np.allclose(H, H.T) or np.linalg.eigvalsh(H).min() < 0:
+            raise ValueError("H must be symmetric positive semi-definite")
+        return H
+
+    def _tabulate(self, reference: Trajectory, n: int) -> np.ndarray:
+        table = np.empty((n, 2))
+        for k in range(n):
+            t = k * self.Ts
+            try:
+                d = np.asarray(reference(t), dtype=np.float64)
+            except (TypeError, ValueError) as exc:
+                raise ValueError(f"trajectory(t) must return a position [x_d, y_d]; at t={t} it raised {exc!r}") from exc
+            if d.shape != (2,):
+                raise ValueError(f"trajectory(t) must return shape (2,) ([x_d, y_d]); at t={t} it returned shape {d.shape}")
+            if not np.all(np.isfinite(d)):
+                raise ValueError(f"trajectory(t) must be finite; at t={t} it returned {d}")
+            table[k] = d
+        return table
+
+    def _resolve_task(self, trajectory, initial_state_ranges, position_bounds) -> TrackingTask:
+        if isinstance(trajectory, str):
+            if trajectory not in PAPER_TASKS:
+                raise ValueError(f"trajectory must be one of {sorted(PAPER_TASKS)} or a callable d(t), got {trajectory!r}")
+            task = PAPER_TASKS[trajectory]
+            reference, ranges, bounds = task.reference, task.initial_state_ranges, task.position_bounds
+        elif callable(trajectory):
+            reference = trajectory
+            d = self._tabulate(reference, self.episode_steps + 2)
+            x0, y0 = d[0]
+            ranges = InitialStateRanges(x=(x0 - 1.0, x0 + 1.0), y=(y0 - 1.0, y0 + 1.0))
+            lo, hi = d.min(axis=0) - 20.0, d.max(axis=0) + 20.0
+            bounds = ((float(lo[0]), float(hi[0])), (float(lo[1]), float(hi[1])))
+        else:
+            raise ValueError(f"trajectory must be 'RT1', 'RT2' or a callable d(t), got {trajectory!r}")
+        if initial_state_ranges is not None:
+            unknown = set(initial_state_ranges) - {"x", "y", "psi", "u", "v", "r"}
+            if unknown:
+                raise ValueError(f"initial_state_ranges has unknown keys {sorted(unknown)}; use x, y, psi, u, v, r")
+            merged = {name: getattr(ranges, name) for name in ("x", "y", "psi", "u", "v", "r")}
+            merged.update({k: tuple(float(b) for b in v) for k, v in initial_state_ranges.items()})
+            ranges = InitialStateRanges(**merged)
+        if position_bounds is not None:
+            try:
+                (xl, xh), (yl, yh) = ((float(a), float(b)) for a, b in position_bounds)
+            except (TypeError, ValueError) as exc:
+                raise ValueError(f"position_bounds must be ((x_min, x_max), (y_min, y_max)), got {position_bounds!r}") from exc
+            if not all(math.isfinite(b) for b in (xl, xh, yl, yh)) or xl >= xh or yl >= yh:
+                raise ValueError(f"position_bounds must be finite with min < max, got {position_bounds!r}")
+            bounds = ((xl, xh), (yl, yh))
+        return TrackingTask(reference, ranges, bounds)
+
+    # ------------------------------------------------------------------ public helpers
+    @property
+    def time(self) -> float:
+        """Time of the current state in seconds."""
+        return self._k * self.Ts
+
+    @property
+    def state(self) -> np.ndarray:
+        """The raw current state ``[x, y, psi, u, v, r]`` (a copy)."""
+        return np.array(self._state)
+
+    def reference_position(self, t: float) -> np.ndarray:
+        """The reference ``d(t)`` (for controllers that need it beyond the observation)."""
+        return np.asarray(self.reference(t), dtype=np.float64)
+
+    def normalize_observation(self, raw: np.ndarray) -> np.ndarray:
+        """Map a raw state vector (eq. 12 layout) to the [-1, 1] observation, clipping outside the bounds."""
+        obs = np.array(raw, dtype=np.float64)
+        obs -= self._obs_center
+        obs /= self._obs_half
+        np.minimum(obs, 1.0, out=obs)
+        np.maximum(obs, -1.0, out=obs)
+        return obs.astype(np.float32)
+
+    def _observation(self) -> np.ndarray:
+        k = self._k
+        return self.normalize_observation((*self._state, *self._ref_list[k], *self._ref_list[k + 1]))
+
+    # ------------------------------------------------------------------ gymnasium API
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        """Start an episode at t = 0.
+
+        The initial state is uniform over :attr:`initial_state_ranges` (drawn with
+        ``self.np_random``); ``options={"eta": [x, y, psi], "phi": [u, v, r]}`` fixes either half.
+        """
+        super().reset(seed=seed)
+        ranges = self.initial_state_ranges
+        state = self.np_random.uniform(ranges.low, ranges.high)
+        options = options or {}
+        unknown = set(options) - {"eta", "phi"}
+        if unknown:
+            raise ValueError(f"reset options has unknown keys {sorted(unknown)}; use 'eta' and/or 'phi'")
+        for key, sl in (("eta", slice(0, 3)), ("phi", slice(3, 6))):
+            if key in options:
+                value = np.asarray(options[key], dtype=np.float64)
+                if value.shape != (3,) or not np.all(np.isfinite(value)):
+                    raise ValueError(f"reset option {key!r} must be 3 finite numbers, got {options[key]!r}")
+                state[sl] = value
+        state[2] = _wrap_angle(state[2])
+        self._state = tuple(float(s) for s in state)
+        self._k = 0
+        self._path = [(self._state[0], self._state[1])]
+        error = np.array(self._state[:2]) - self._ref[0]
+        info = {
+            "t": 0.0,
+            "state": np.array(self._state),
+            "reference": self._ref[0].copy(),
+            "tracking_error": error,
+            "tracking_error_norm": float(np.hypot(*error)),
+            "diverged": False,
+        }
+        if self.render_mode == "human":
+            self.render()
+        return self._observation(), info
+
+    def step(self, action):
+        action = np.asarray(action, dtype=np.float64).reshape(-1)
+        if action.shape != (2,):
+            raise ValueError(f"action must hold 2 values [thrust N, rudder rad], got shape {action.shape}")
+        thrust, rudder = float(action[0]), float(action[1])
+        if not (math.isfinite(thrust) and math.isfinite(rudder)):
+            raise ValueError(f"action must be finite, got {action}")
+        # sat(), eq. (3)
+        thrust = min(max(thrust, self._thrust_low), self._thrust_high)
+        rudder = min(max(rudder, -self._rudder_max), self._rudder_max)
+        k = self._k
+        x, y, psi, u, v, r = self._state
+        xd, yd = self._ref_list[k]
+        ex, ey = x - xd, y - yd
+        h11, h12, h22 = self._h
+        reward = -(ex * ex + ey * ey + h11 * thrust * thrust + 2.0 * h12 * thrust * rudder + h22 * rudder * rudder)  # eq. (14)
+
+        new = _integrate(x, y, psi, u, v, r, thrust, rudder, self.Ts, self._k_model, self.integrator, self.substeps)
+        self._k = k + 1
+        xd, yd = self._ref_list[k + 1]
+        dx, dy = new[0] - xd, new[1] - yd
+        finite = all(map(math.isfinite, new))
+        diverged = not (
+            finite
+            and abs(new[3]) <= ENVELOPE_SPEED
+            and abs(new[4]) <= ENVELOPE_SPEED
+            and abs(new[5]) <= ENVELOPE_YAW_RATE
+            and dx * dx + dy * dy <= ENVELOPE_DISTANCE**2
+        )
+        if finite:  # a non-finite state is never shown: the last finite one stays
+            self._state = (new[0], new[1], _wrap_angle(new[2]), new[3], new[4], new[5])
+        self._path.append((self._state[0], self._state[1]))
+        state = np.array(self._state)
+        info = {
+            "t": self._k * self.Ts,
+            "state": state,
+            "eta": state[:3],
+            "phi": state[3:],
+            "reference": np.array((xd, yd)),
+            "tracking_error": np.array((ex, ey)),
+            "tracking_error_norm": math.hypot(ex, ey),
+            "tau": np.array((thrust, rudder)),
+            "diverged": diverged,
+        }
+        truncated = self._k >= self.episode_steps and not diverged
+        if self.render_mode == "human":
+            self.render()
+        return self._observation(), reward, diverged, truncated, info
+
+    # ------------------------------------------------------------------ rendering
+    def _draw(self, fig) -> None:
+        fig.clear()
+        ax = fig.add_subplot(1, 1, 1)
+        ref = self._ref[: self.episode_steps + 1]
+        ax.plot(ref[:, 0], ref[:, 1], "k--", lw=1, label="reference")
+        path = np.array(self._path)
+        ax.plot(path[:, 0], path[:, 1], "C0", lw=1.5, label="REMUS")
+        ax.plot(*self._ref[self._k], "kx")
+        ax.plot(*path[-1], "C0o")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)")
+        ax.set_title(f"{self.trajectory_name}, t = {self.time:.1f} s")
+        ax.legend(loc="upper right")
+
+    def render(self):
+        if self.render_mode is None:
+            gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array' or 'human'")
+            return None
+        if self.render_mode == "rgb_array":
+            from matplotlib.backends.backend_agg import FigureCanvasAgg
+            from matplotlib.figure import Figure
+
+            if self._fig is None:
+                self._fig = Figure(figsize=(5, 5), dpi=80)
+                FigureCanvasAgg(self._fig)
+            self._draw(self._fig)
+            self._fig.canvas.draw()
+            return np.asarray(self._fig.canvas.buffer_rgba())[..., :3].copy()
+        import matplotlib.pyplot as plt
+
+        if self._fig is None:
+            plt.ion()
+            self._fig = plt.figure(figsize=(6, 6))
+        self._draw(self._fig)
+        self._fig.canvas.draw_idle()
+        plt.pause(1.0 / self.metadata["render_fps"])
+        return None
+
+    def close(self) -> None:
+        if self._fig is not None and self.render_mode == "human":
+            import matplotlib.pyplot as plt
+
+            plt.close(self._fig)
+        self._fig = None

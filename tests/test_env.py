@@ -1,0 +1,202 @@
+"""Behaviour of the RemusTracking environment."""
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env as gym_check_env
+from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+import envs
+from envs import MAX_RUDDER, MAX_THRUST, RemusTrackingEnv
+from envs.remus import integrate
+
+PAPER_START = {"eta": [16.0, -1.0, math.pi / 3], "phi": [1.0, 0.1, 0.0]}
+
+
+@pytest.mark.parametrize("env_id", envs.ENV_IDS)
+def test_checkers_pass(env_id):
+    env = gym.make(env_id)
+    gym_check_env(env.unwrapped, skip_render_check=True)
+    sb3_check_env(env.unwrapped, warn=False)
+
+
+def test_registered_ids_and_spaces():
+    import sb3_mpqdpg  # noqa: F401  (registers too)
+
+    assert gym.make("RemusTracking-v0").unwrapped.trajectory_name == "RT1"
+    assert gym.make("RemusTracking-v0", trajectory="RT2").unwrapped.trajectory_name == "RT2"
+    env = gym.make("RemusTracking-RT2-v0")
+    np.testing.assert_allclose(env.action_space.high, [86.0, math.radians(13.6)], rtol=1e-6)
+    np.testing.assert_allclose(env.action_space.low, [-86.0, -math.radians(13.6)], rtol=1e-6)
+    assert env.observation_space.shape == (10,)
+    assert np.all(env.observation_space.low == -1) and np.all(env.observation_space.high == 1)
+
+
+@pytest.mark.parametrize("trajectory", ["RT1", "RT2"])
+def test_random_episode_reward_is_eq_14_and_observations_stay_in_bounds(trajectory):
+    env = RemusTrackingEnv(trajectory)
+    obs, info = env.reset(seed=3)
+    assert np.all(np.abs(obs) <= 1.0)
+    steps, truncated, terminated = 0, False, False
+    prev_state = info["state"]
+    k = 0
+    while not (truncated or terminated):
+        action = env.action_space.sample() * 1.3  # some beyond the bounds: saturated
+        obs, reward, terminated, truncated, info = env.step(action)
+        e, tau = info["tracking_error"], info["tau"]
+        assert reward == pytest.approx(-(e @ e + tau @ (0.001 * np.eye(2)) @ tau), rel=1e-12)
+        # e_k is the error of the state the action was taken in, against d(k Ts)
+        np.testing.assert_allclose(e, prev_state[:2] - env.reference(k * 0.1), atol=1e-12)
+        assert np.all(tau <= env.action_space.high + 1e-7) and np.all(tau >= env.action_space.low - 1e-7)
+        assert np.all(np.abs(obs) <= 1.0) and np.all(np.isfinite(obs))
+        assert -math.pi <= info["state"][2] <= math.pi
+        prev_state = info["state"]
+        steps += 1
+        k += 1
+    assert steps == 1000 and truncated and not terminated
+    assert info["t"] == pytest.approx(100.0)
+
+
+def test_observation_is_eq_12_normalised():
+    env = RemusTrackingEnv("RT1")
+    obs, info = env.reset(seed=0)
+    raw = np.concatenate([info["state"], envs.rt1(0.0), envs.rt1(0.1)])
+    expected = 2 * (raw - env.obs_low) / (env.obs_high - env.obs_low) - 1
+    np.testing.assert_allclose(obs, expected, rtol=1e-6, atol=1e-6)
+
+
+def test_same_seed_same_episode_and_paper_initial_ranges():
+    def rollout(seed):
+        env = RemusTrackingEnv("RT2")
+        env.action_space.seed(seed)
+        obs, info = env.reset(seed=seed)
+        out = [obs]
+        for _ in range(50):
+            out.append(env.step(env.action_space.sample())[0])
+        return info["state"], np.array(out)
+
+    s1, a = rollout(7)
+    s2, b = rollout(7)
+    s3, c = rollout(8)
+    np.testing.assert_array_equal(a, b)
+    assert not np.array_equal(a, c)
+    for s in (s1, s3):
+        assert -41 <= s[0] <= -39 and -1 <= s[1] <= 1 and math.pi / 4 <= s[2] <= 3 * math.pi / 4
+        assert 1 <= s[3] <= 1.5 and -0.3 <= s[4] <= 0.3 and -0.2 <= s[5] <= 0.2
+
+
+def test_reset_options_fix_the_initial_state():
+    env = RemusTrackingEnv("RT1")
+    _, info = env.reset(seed=0, options=PAPER_START)
+    np.testing.assert_allclose(info["state"], [16.0, -1.0, math.pi / 3, 1.0, 0.1, 0.0])
+    _, info = env.reset(seed=0, options={"phi": [2.0, 0.0, 0.0]})
+    np.testing.assert_allclose(info["state"][3:], [2.0, 0.0, 0.0])
+    assert 14 <= info["state"][0] <= 16
+    with pytest.raises(ValueError, match="eta"):
+        env.reset(options={"eta": [1.0, 2.0]})
+    with pytest.raises(ValueError, match="unknown"):
+        env.reset(options={"velocity": [1.0, 2.0, 3.0]})
+
+
+def test_step_follows_the_model_and_saturates():
+    env = RemusTrackingEnv("RT1", integrator="euler", substeps=1)
+    _, info = env.reset(seed=0, options=PAPER_START)
+    _, _, _, _, info2 = env.step([500.0, -2.0])
+    expected = integrate(info["state"], (MAX_THRUST, -MAX_RUDDER), 0.1, method="euler", substeps=1)
+    np.testing.assert_allclose(info2["state"], expected, rtol=1e-15)
+    np.testing.assert_allclose(info2["tau"], [MAX_THRUST, -MAX_RUDDER])
+
+
+def test_non_finite_action_raises():
+    env = RemusTrackingEnv()
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="finite"):
+        env.step([np.nan, 0.0])
+    with pytest.raises(ValueError, match="2 values"):
+        env.step([1.0, 0.0, 0.0])
+
+
+def test_divergence_terminates_without_nan():
+    # the paper's single Euler step at 0.1 s diverges under full thrust and full rudder
+    env = RemusTrackingEnv("RT1", integrator="euler", substeps=1)
+    env.reset(seed=0)
+    terminated = False
+    with np.errstate(all="ignore"):
+        for _ in range(1000):
+            obs, reward, terminated, truncated, info = env.step([MAX_THRUST, MAX_RUDDER])
+            assert np.all(np.isfinite(obs)) and math.isfinite(reward)
+            if terminated:
+                break
+    assert terminated and info["diverged"] and not truncated
+
+
+def test_forward_only_thrust_and_custom_options():
+    env = RemusTrackingEnv("RT2", thrust_bounds=(0.0, 86.0), Ts=0.05, episode_steps=20, H=np.diag([0.01, 1.0]))
+    assert env.action_space.low[0] == 0.0
+    env.reset(seed=0)
+    for k in range(20):
+        _, reward, terminated, truncated, info = env.step([-50.0, 0.1])
+        assert info["tau"][0] == 0.0
+        e = info["tracking_error"]
+        assert reward == pytest.approx(-(e @ e + 1.0 * 0.1**2))
+    assert truncated and info["t"] == pytest.approx(1.0)
+
+
+def test_custom_trajectory_and_its_validation():
+    def line(t):
+        return np.array([t, 2.0])
+
+    env = RemusTrackingEnv(line, episode_steps=100)
+    _, info = env.reset(seed=0)
+    assert -1 <= info["state"][0] <= 1 and 1 <= info["state"][1] <= 3
+    (xl, xh), (yl, yh) = env.position_bounds
+    assert xl == pytest.approx(-20.0) and xh == pytest.approx(10.1 + 20.0)
+    with pytest.raises(ValueError, match="shape"):
+        RemusTrackingEnv(lambda t: np.array([t, t, t]))
+    with pytest.raises(ValueError, match="finite"):
+        RemusTrackingEnv(lambda t: np.array([1.0 / (t - 0.5) if t != 0.5 else np.inf, 0.0]))
+    with pytest.raises(ValueError, match="trajectory"):
+        RemusTrackingEnv("RT3")
+
+
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        ({"Ts": 0.0}, "Ts"),
+        ({"episode_steps": 0}, "episode_steps"),
+        ({"H": -1.0}, "H"),
+        ({"H": np.ones((3, 3))}, "H"),
+        ({"thrust_bounds": (10.0, -10.0)}, "thrust_bounds"),
+        ({"max_rudder": -0.1}, "max_rudder"),
+        ({"integrator": "rk45"}, "integrator"),
+        ({"substeps": 0}, "substeps"),
+        ({"initial_state_ranges": {"x": (2.0, 1.0)}}, "initial_state_ranges"),
+        ({"initial_state_ranges": {"z": (0.0, 1.0)}}, "initial_state_ranges"),
+        ({"position_bounds": ((1.0, 0.0), (0.0, 1.0))}, "position_bounds"),
+        ({"render_mode": "ansi"}, "render_mode"),
+    ],
+)
+def test_bad_arguments_name_themselves(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        RemusTrackingEnv(**kwargs)
+
+
+def test_render_rgb_array():
+    env = RemusTrackingEnv(render_mode="rgb_array", episode_steps=10)
+    env.reset(seed=0)
+    for _ in range(10):
+        env.step([20.0, 0.0])
+    frame = env.render()
+    assert frame.ndim == 3 and frame.shape[2] == 3 and frame.dtype == np.uint8
+    assert frame.std() > 0
+    env.close()
+
+
+def test_sb3_ddpg_runs_on_the_registered_id():
+    import sb3_mpqdpg  # noqa: F401
+    from stable_baselines3 import DDPG
+
+    model = DDPG("MlpPolicy", "RemusTracking-RT1-v0", learning_starts=20, policy_kwargs={"net_arch": [8]})
+    model.learn(60)
