@@ -5,6 +5,7 @@ Importing this package also registers the REMUS tracking environments (``RemusTr
 """
 
 import envs  # noqa: F401  (registers the RemusTracking ids)
+from sb3_mpqdpg.mpqdpg import MPQDPG, MlpPolicy, MPQDPGPolicy
 from sb3_mpqdpg.version import __version__
 
-__all__ = ["__version__"]
+__all__ = ["MPQDPG", "MPQDPGPolicy", "MlpPolicy", "__version__"]
