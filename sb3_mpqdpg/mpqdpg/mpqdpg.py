@@ -165,9 +165,11 @@ class MPQDPG(OffPolicyAlgorithm):
             device=device,
             seed=seed,
             sde_support=False,
-            supported_action_spaces=(spaces.Box,),
+            supported_action_spaces=None,  # checked below, with a ValueError
             support_multi_env=True,
         )
+        if self.env is not None and not isinstance(self.action_space, spaces.Box):
+            raise ValueError(f"MPQDPG needs a continuous (Box) action space, got {self.action_space}")
         self.actor_learning_rate = actor_learning_rate
         self.n_actors = int(n_actors)
         self.n_critics = int(n_critics)
@@ -272,7 +274,7 @@ class MPQDPG(OffPolicyAlgorithm):
             eabes.append(mpq.eabe.cpu().numpy())
 
         eabe = np.mean(eabes, axis=0)
-        self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
+        self.logger.record("train/n_updates", self._n_updates)
         self.logger.record("train/critic_loss", np.mean(critic_losses))
         self.logger.record("train/actor_loss", np.mean(actor_losses))
         self.logger.record("train/q_mean", np.mean(q_means))

@@ -1,0 +1,342 @@
+"""MPQDPG: Algorithm 1 checked against an independent computation, and SB3 behaviour."""
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import torch as th
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.evaluation import evaluate_policy
+from stable_baselines3.common.noise import NormalActionNoise, OrnsteinUhlenbeckActionNoise
+from stable_baselines3.common.type_aliases import ReplayBufferSamples
+
+import sb3_mpqdpg  # noqa: F401
+from sb3_mpqdpg import MPQDPG
+
+TINY = dict(net_arch=[5, 4])
+
+
+def make(env="RemusTracking-RT1-v0", n=3, m=3, **kwargs):
+    kwargs.setdefault("policy_kwargs", TINY)
+    kwargs.setdefault("learning_starts", 20)
+    kwargs.setdefault("device", "cpu")
+    return MPQDPG("MlpPolicy", env, n_actors=n, n_critics=m, **kwargs)
+
+
+# ---------------------------------------------------------------- an independent Algorithm 1
+def np_layers(member):
+    return [(layer.weight.detach().double().numpy(), layer.bias.detach().double().numpy()) for layer in member.layers]
+
+
+def np_actor(layers, s):
+    x = s
+    for w, b in layers[:-1]:
+        x = np.maximum(w @ x + b, 0.0)
+    w, b = layers[-1]
+    return np.tanh(w @ x + b)
+
+
+def np_critic(layers, s, a):
+    (w1, b1), (w2, b2), (w3, b3) = layers
+    h1 = np.maximum(w1 @ s + b1, 0.0)
+    h2 = np.maximum(w2 @ np.concatenate([h1, a]) + b2, 0.0)  # the action joins at the second layer
+    return float((w3 @ h2 + b3)[0])
+
+
+def independent_mpq(model, data, gamma_l):
+    actors = [np_layers(a) for a in model.actor.members]
+    critics = [np_layers(c) for c in model.critic.members]
+    n, m = len(actors), len(critics)
+    s, a, s1 = (t.double().numpy() for t in (data.observations, data.actions, data.next_observations))
+    r, d = data.rewards.double().numpy()[:, 0], data.dones.double().numpy()[:, 0]
+    B = len(r)
+    q = np.array([[np_critic(critics[j], s[l], a[l]) for l in range(B)] for j in range(m)])
+    next_a = [[np_actor(actors[i], s1[l]) for l in range(B)] for i in range(n)]
+    next_q = np.array([[[np_critic(critics[j], s1[l], next_a[i][l]) for l in range(B)] for i in range(n)] for j in range(m)])
+    prev = model.last_actor_index
+    eabe = np.array([np.mean([abs(q[j, l] - r[l] - gamma_l[l] * (1 - d[l]) * next_q[j, prev, l]) for l in range(B)]) for j in range(m)])
+    c = int(np.argmax(eabe))
+    best = np.array([int(np.argmax(next_q[c, :, l])) for l in range(B)])
+    target = np.array(
+        [r[l] + gamma_l[l] * (1 - d[l]) / (m - 1) * sum(next_q[j, best[l], l] for j in range(m) if j != c) for l in range(B)]
+    )
+    return q, eabe, c, best, target
+
+
+def fixed_batch(rng, B=9, with_discounts=False):
+    def t(x):
+        return th.tensor(x, dtype=th.float32)
+
+    return ReplayBufferSamples(
+        observations=t(rng.uniform(-1, 1, (B, 10))),
+        actions=t(rng.uniform(-1, 1, (B, 2))),
+        next_observations=t(rng.uniform(-1, 1, (B, 10))),
+        dones=t((rng.uniform(size=(B, 1)) < 0.3).astype(np.float32)),
+        rewards=t(rng.normal(size=(B, 1))),
+        discounts=t(0.99 ** rng.integers(1, 4, (B, 1))) if with_discounts else None,
+    )
+
+
+def set_fixed_weights(model, seed):
+    rng = np.random.default_rng(seed)
+    with th.no_grad():
+        for p in model.policy.parameters():
+            p.copy_(th.tensor(rng.normal(0, 1.0, p.shape), dtype=th.float32))
+
+
+@pytest.mark.parametrize("with_discounts", [False, True])
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_mpq_target_matches_an_independent_computation(seed, with_discounts):
+    model = make(n=3, m=4, seed=seed)
+    set_fixed_weights(model, seed)
+    rng = np.random.default_rng(100 + seed)
+    data = fixed_batch(rng, with_discounts=with_discounts)
+    gamma_l = data.discounts.double().numpy()[:, 0] if with_discounts else np.full(len(data.rewards), 0.99)
+    chosen = set()
+    for prev in range(3):
+        model.last_actor_index = prev
+        q, eabe, c, best, target = independent_mpq(model, data, gamma_l)
+        got = model.mpq_target(data)
+        np.testing.assert_allclose(th.stack(got.current_q).detach().numpy(), q, rtol=1e-5, atol=1e-5)
+        np.testing.assert_allclose(got.eabe.numpy(), eabe, rtol=1e-5, atol=1e-5)
+        assert got.critic_index == c
+        np.testing.assert_array_equal(got.next_action_index.numpy(), best)
+        np.testing.assert_allclose(got.target.numpy(), target, rtol=1e-5, atol=1e-5)
+        chosen.add(c)
+    assert len(chosen) >= 1
+
+
+def test_eabe_picks_the_critic_with_the_largest_error():
+    model = make(n=2, m=3, seed=0)
+    set_fixed_weights(model, 5)
+    data = fixed_batch(np.random.default_rng(0))
+    with th.no_grad():  # make critic 1 far worse than the others: a large output bias
+        model.critic.members[1].layers[-1].bias.add_(1e3)
+    assert model.mpq_target(data).critic_index == 1
+
+
+# ---------------------------------------------------------------- one step, one critic, one actor
+def snapshot(model):
+    return {name: p.detach().clone() for name, p in model.policy.named_parameters()}
+
+
+def changed_members(before, after, kind):
+    changed = set()
+    for name, p in after.items():
+        if name.startswith(f"{kind}.members.") and not th.equal(before[name], p):
+            changed.add(int(name.split(".")[2]))
+    return changed
+
+
+@pytest.mark.parametrize("selection", ["eabe", "random"])
+def test_one_gradient_step_changes_exactly_one_critic_and_one_actor(selection):
+    model = make(n=3, m=4, seed=1, critic_selection=selection)
+    model.learn(300)  # every member has Adam moments and weight decay by now
+    for _ in range(5):
+        before = snapshot(model)
+        counts = model.critic_selection_counts.copy()
+        model.train(gradient_steps=1, batch_size=32)
+        after = snapshot(model)
+        (c,) = np.flatnonzero(model.critic_selection_counts - counts)
+        assert changed_members(before, after, "critic") == {c}
+        assert changed_members(before, after, "actor") == {model.last_actor_index}
+        for name in after:  # every parameter of the trained members moved
+            if name.startswith(f"critic.members.{c}.") or name.startswith(f"actor.members.{model.last_actor_index}."):
+                assert not th.equal(before[name], after[name]), name
+
+
+def critic_sequence(seed, steps=30):
+    model = make(n=2, m=4, seed=seed, critic_selection="random")
+    model.learn(40)
+    seq = []
+    for _ in range(steps):
+        counts = model.critic_selection_counts.copy()
+        model.train(gradient_steps=1, batch_size=16)
+        seq.append(int(np.flatnonzero(model.critic_selection_counts - counts)[0]))
+    return seq
+
+
+def test_random_critic_selection_follows_the_seed():
+    a, b, c = critic_sequence(3), critic_sequence(3), critic_sequence(4)
+    assert a == b
+    assert a != c
+    assert len(set(a)) > 1
+
+
+def test_each_member_has_its_own_optimizer():
+    model = make(n=3, m=2)
+    optimizers = model.policy.actor_optimizers + model.policy.critic_optimizers
+    assert len(optimizers) == 5 and len({id(o) for o in optimizers}) == 5
+    for member, optimizer in zip([*model.actor.members, *model.critic.members], optimizers):
+        assert {id(p) for g in optimizer.param_groups for p in g["params"]} == {id(p) for p in member.parameters()}
+    assert all(g["weight_decay"] == 1e-2 for o in model.policy.critic_optimizers for g in o.param_groups)
+    assert all(g["weight_decay"] == 0 for o in model.policy.actor_optimizers for g in o.param_groups)
+    assert all(g["lr"] == 1e-4 for o in model.policy.actor_optimizers for g in o.param_groups)
+    assert all(g["lr"] == 1e-3 for o in model.policy.critic_optimizers for g in o.param_groups)
+
+
+# ---------------------------------------------------------------- acting, architecture
+def test_predict_is_the_mean_of_the_actors_and_there_are_no_targets():
+    model = make(n=4, m=2, seed=0)
+    set_fixed_weights(model, 3)
+    obs = np.random.default_rng(0).uniform(-1, 1, (6, 10)).astype(np.float32)
+    actions, _ = model.predict(obs, deterministic=True)
+    each = np.stack([member(th.as_tensor(obs)).detach().numpy() for member in model.actor.members])
+    expected = model.policy.unscale_action(each.mean(axis=0))
+    np.testing.assert_allclose(actions, expected, rtol=1e-5, atol=1e-5)
+    assert not any("target" in name for name in model.policy.state_dict())
+    assert not hasattr(model, "actor_target") and not hasattr(model, "critic_target")
+
+
+def test_batched_ensemble_equals_its_members():
+    model = make(n=3, m=4, seed=0, policy_kwargs=dict(net_arch=[7, 6, 5]))
+    obs = th.rand(11, 10) * 2 - 1
+    acts = th.rand(3, 11, 2) * 2 - 1
+    all_actions = model.actor(obs)
+    for i, member in enumerate(model.actor.members):
+        th.testing.assert_close(all_actions[i], member(obs))
+    all_q = model.critic(obs, acts)  # [m, n, B]
+    one_q = model.critic(obs, acts[0])  # [m, B]
+    for j, member in enumerate(model.critic.members):
+        th.testing.assert_close(one_q[j], member(obs, acts[0]).squeeze(1))
+        for i in range(3):
+            th.testing.assert_close(all_q[j, i], member(obs, acts[i]).squeeze(1))
+
+
+def test_paper_architecture_and_initialisation():
+    model = MPQDPG("MlpPolicy", "RemusTracking-RT1-v0", device="cpu", seed=0)
+    actor, critic = model.actor.members[0], model.critic.members[0]
+    assert [tuple(layer.weight.shape) for layer in actor.layers] == [(400, 10), (300, 400), (2, 300)]
+    assert [tuple(layer.weight.shape) for layer in critic.layers] == [(400, 10), (300, 402), (1, 300)]
+    for net in (actor, critic):
+        *hidden, last = net.layers
+        assert last.weight.abs().max() <= 3e-3 and last.bias.abs().max() <= 3e-3
+        for layer in hidden:
+            bound = 1 / math.sqrt(layer.in_features)
+            assert layer.weight.abs().max() <= bound and layer.weight.abs().max() > 0.9 * bound
+    assert model.n_actors == 2 and model.n_critics == 2 and model.buffer_size == 10_000
+    assert model.batch_size == 64 and model.gamma == 0.99 and model.critic_selection == "eabe"
+    noise = model.action_noise
+    assert isinstance(noise, OrnsteinUhlenbeckActionNoise)
+    assert noise._theta == 0.15 and np.all(noise._sigma == 0.32) and noise._dt == 1.0
+
+
+# ---------------------------------------------------------------- SB3 behaviour
+def test_save_load_round_trip_and_continue(tmp_path):
+    model = make(env="Pendulum-v1", n=2, m=3, seed=0)
+    model.learn(150)
+    obs = np.random.default_rng(0).uniform(-1, 1, (5, 3)).astype(np.float32)
+    expected, _ = model.predict(obs, deterministic=True)
+    model.save(tmp_path / "model")
+    model.save_replay_buffer(tmp_path / "buffer")
+    loaded = MPQDPG.load(tmp_path / "model", env=gym.make("Pendulum-v1"), device="cpu")
+    np.testing.assert_array_equal(loaded.predict(obs, deterministic=True)[0], expected)
+    assert loaded.last_actor_index == model.last_actor_index
+    np.testing.assert_array_equal(loaded.critic_selection_counts, model.critic_selection_counts)
+    for a, b in zip(model.policy.critic_optimizers, loaded.policy.critic_optimizers):
+        sa, sb = a.state_dict()["state"], b.state_dict()["state"]
+        assert all(th.equal(sa[k]["exp_avg"], sb[k]["exp_avg"]) for k in sa)
+    loaded.load_replay_buffer(tmp_path / "buffer")
+    assert loaded.replay_buffer.size() == model.replay_buffer.size()
+    loaded.learn(60, reset_num_timesteps=False)
+    assert loaded.num_timesteps == 210
+    # the batched path still sees the trained weights after loading and training
+    th.testing.assert_close(loaded.actor(th.as_tensor(obs))[1], loaded.actor.members[1](th.as_tensor(obs)))
+
+
+def test_same_seed_same_results():
+    def run(seed):
+        model = make(n=2, m=3, seed=seed)
+        model.learn(200)
+        return snapshot(model)
+
+    a, b, c = run(5), run(5), run(6)
+    assert all(th.equal(a[k], b[k]) for k in a)
+    assert not all(th.equal(a[k], c[k]) for k in a)
+
+
+def test_get_set_parameters():
+    a, b = make(seed=0), make(seed=1)
+    b.set_parameters(a.get_parameters())
+    obs = np.zeros((1, 10), dtype=np.float32)
+    np.testing.assert_array_equal(a.predict(obs, deterministic=True)[0], b.predict(obs, deterministic=True)[0])
+
+
+def test_vec_env_callbacks_and_evaluate_policy():
+    class Count(BaseCallback):
+        calls = 0
+
+        def _on_step(self):
+            Count.calls += 1
+            return True
+
+    env = make_vec_env("Pendulum-v1", n_envs=2, seed=0)
+    model = make(env=env, n=2, m=2, seed=0, train_freq=(2, "step"), gradient_steps=-1,
+                 action_noise=NormalActionNoise(np.zeros(1), 0.1 * np.ones(1)))  # fmt: skip
+    model.learn(100, callback=Count())
+    assert Count.calls == 50 and model.num_timesteps == 100
+    mean, _ = evaluate_policy(model, env, n_eval_episodes=2)
+    assert np.isfinite(mean)
+
+
+def test_noise_off_and_lr_schedules():
+    model = make(env="Pendulum-v1", action_noise=None, learning_rate=lambda p: 1e-3 * p, actor_learning_rate=lambda p: 1e-4 * (1 + p))
+    assert model.action_noise is None
+    model.learn(100)
+    lr = model.policy.actor_optimizers[0].param_groups[0]["lr"]
+    assert 1e-4 <= lr < 1.05e-4  # progress remaining ~0 at the last update
+    assert model.policy.critic_optimizers[0].param_groups[0]["lr"] < 1e-4
+
+
+def test_smoke_learn_on_remus_tracking_with_tensorboard(tmp_path):
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    model = make(n=2, m=3, seed=0, tensorboard_log=str(tmp_path))
+    model.learn(1100, log_interval=1)  # crosses an episode end (1000 steps): one dump
+    assert model.num_timesteps == 1100 and model._episode_num == 1
+    (run,) = tmp_path.glob("MPQDPG_1")
+    events = EventAccumulator(str(run))
+    events.Reload()
+    tags = set(events.Tags()["scalars"])
+    expected = {"train/critic_loss", "train/actor_loss", "train/q_mean", "train/eabe_max", "train/eabe_mean",
+                "train/critic_index", "train/actor_index", "rollout/ep_rew_mean", "train/learning_rate",
+                "train/actor_learning_rate", "train/n_updates"} | {f"train/eabe_{j}" for j in range(3)} | {f"train/critic_{j}_selected" for j in range(3)}  # fmt: skip
+    assert expected <= tags, expected - tags
+    selected = [events.Scalars(f"train/critic_{j}_selected")[-1].value for j in range(3)]
+    assert sum(selected) == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        ({"n_actors": 0}, "n_actors"),
+        ({"n_critics": 1}, "n_critics"),
+        ({"critic_selection": "worst"}, "critic_selection"),
+        ({"action_noise": "gaussian"}, "action_noise"),
+    ],
+)
+def test_bad_arguments(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        MPQDPG("MlpPolicy", "Pendulum-v1", **kwargs)
+
+
+def test_non_box_action_space_is_rejected():
+    with pytest.raises(ValueError, match="Box"):
+        MPQDPG("MlpPolicy", "CartPole-v1")
+
+
+def test_denormals_are_flushed_only_while_learning():
+    from sb3_mpqdpg.common.denormals import flush_denormals_enabled
+
+    seen = []
+
+    class Probe(BaseCallback):
+        def _on_step(self):
+            seen.append(flush_denormals_enabled())
+            return True
+
+    assert not flush_denormals_enabled()
+    make(env="Pendulum-v1").learn(30, callback=Probe())
+    assert all(seen) and not flush_denormals_enabled()
