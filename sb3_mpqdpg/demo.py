@@ -1,0 +1,99 @@
+"""The main job (``make demo``): train MPQ-DPG on the REMUS RT1 task, evaluate it and plot it.
+
+    python -m sb3_mpqdpg.demo [--timesteps 100000] [--trajectory RT1] [--n-actors 2] [--n-critics 2]
+                              [--out demo_output] [--seed 0]
+
+Trains ``MPQDPG`` with the paper's hyper-parameters (a progress bar on the terminal, TensorBoard
+logs under ``OUT/tensorboard``; watch with ``tensorboard --logdir OUT/tensorboard``), saves the
+model to ``OUT/mpqdpg_<trajectory>.zip``, then runs the deterministic policy (no noise) for one
+episode from the paper's fixed start (eta = [16, -1, pi/3], phi = [1, 0.1, 0] on RT1; the centre of
+the paper's start region on RT2), prints its total reward and RMS tracking error and writes
+``OUT/demo_<trajectory>.png``: path against reference, tracking error, thrust and rudder over time.
+
+The default budget (100 000 steps, 100 episodes) takes about 15 minutes on two CPU cores; the
+paper trains for 1 500 000 steps (``--timesteps 1500000``). A run is checkpointed every
+``--checkpoint-freq`` steps and a second run with ``--resume`` continues from the last checkpoint.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+from pathlib import Path
+
+import gymnasium as gym
+from stable_baselines3.common.callbacks import CheckpointCallback
+
+import sb3_mpqdpg  # noqa: F401  (registers the env ids)
+from sb3_mpqdpg import MPQDPG
+from sb3_mpqdpg.evaluation import plot_episodes, run_episode
+
+#: Evaluation starts: the paper's fixed start for RT1 (Section V-B); the centre of RT2's start region.
+FIXED_STARTS = {
+    "RT1": {"eta": [16.0, -1.0, math.pi / 3], "phi": [1.0, 0.1, 0.0]},
+    "RT2": {"eta": [-40.0, 0.0, math.pi / 2], "phi": [1.25, 0.0, 0.0]},
+}
+
+
+def parse_args(argv=None) -> argparse.Namespace:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--timesteps", type=int, default=100_000, help="training budget in env steps")
+    parser.add_argument("--trajectory", choices=sorted(FIXED_STARTS), default="RT1")
+    parser.add_argument("--n-actors", type=int, default=2)
+    parser.add_argument("--n-critics", type=int, default=2)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--out", default="demo_output", help="output folder")
+    parser.add_argument("--checkpoint-freq", type=int, default=20_000)
+    parser.add_argument("--resume", action="store_true", help="continue from the last checkpoint in OUT")
+    args = parser.parse_args(argv)
+    if args.timesteps < 1:
+        parser.error("--timesteps must be >= 1")
+    return args
+
+
+def main(argv=None) -> dict[str, float]:
+    args = parse_args(argv)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    env_id = f"RemusTracking-{args.trajectory}-v0"
+    checkpoints = out / "checkpoints"
+    saved = sorted(checkpoints.glob("mpqdpg_*_steps.zip"), key=lambda p: int(p.stem.split("_")[-2]))
+    if args.resume and saved:
+        print(f"resuming from {saved[-1]}")
+        model = MPQDPG.load(saved[-1], env=env_id, tensorboard_log=str(out / "tensorboard"))
+        buffer = saved[-1].with_name(saved[-1].stem.replace("mpqdpg_", "mpqdpg_replay_buffer_") + ".pkl")
+        if buffer.exists():
+            model.load_replay_buffer(buffer)
+    else:
+        model = MPQDPG("MlpPolicy", env_id, n_actors=args.n_actors, n_critics=args.n_critics, seed=args.seed,
+                       tensorboard_log=str(out / "tensorboard"), verbose=0)  # fmt: skip
+    remaining = args.timesteps - model.num_timesteps
+    start = time.perf_counter()
+    if remaining > 0:
+        checkpoint = CheckpointCallback(args.checkpoint_freq, str(checkpoints), name_prefix="mpqdpg",
+                                        save_replay_buffer=True)  # fmt: skip
+        model.learn(remaining, callback=checkpoint, progress_bar=True, reset_num_timesteps=not args.resume,
+                    tb_log_name=f"MPQDPG_{args.trajectory}")  # fmt: skip
+    train_s = time.perf_counter() - start
+    model_path = out / f"mpqdpg_{args.trajectory}.zip"
+    model.save(model_path)
+
+    env = gym.make(env_id)
+    record = run_episode(model, env, seed=args.seed, options=FIXED_STARTS[args.trajectory])
+    figure = plot_episodes(
+        {f"MPQ-DPG n={args.n_actors}, m={args.n_critics}": record},
+        out / f"demo_{args.trajectory}.png",
+        title=f"{env_id} after {model.num_timesteps} training steps (deterministic policy, fixed start)",
+    )
+    print(f"trained {model.num_timesteps} steps in {train_s / 60:.1f} min; model saved to {model_path}")
+    print(f"evaluation episode from the fixed start: total reward {record.total_reward:.1f}, "
+          f"RMS tracking error {record.rms_error:.2f} m, max {record.max_error:.2f} m"
+          + (" (diverged)" if record.diverged else ""))  # fmt: skip
+    print(f"figure: {figure}")
+    print(f"TensorBoard: tensorboard --logdir {out / 'tensorboard'}")
+    return record.summary()
+
+
+if __name__ == "__main__":
+    main()

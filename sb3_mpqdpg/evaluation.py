@@ -1,0 +1,107 @@
+"""Run a controller on a RemusTracking episode, measure it and plot it.
+
+A controller is anything with SB3's ``predict(observation, state=None, episode_start=None,
+deterministic=True)``: a trained ``MPQDPG``, SB3's ``DDPG``, or a classical controller. This
+module composes the env and a controller; it is not part of the algorithm.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+
+@dataclass
+class EpisodeRecord:
+    """One episode. ``state`` and ``reference`` have K + 1 rows (t_0 .. t_K); the per-step arrays
+    (``tracking_error``: e_k, the error each reward charged; ``tau``; ``rewards``) have K rows."""
+
+    t: np.ndarray
+    state: np.ndarray
+    reference: np.ndarray
+    tracking_error: np.ndarray
+    tau: np.ndarray
+    rewards: np.ndarray
+    diverged: bool
+
+    @property
+    def total_reward(self) -> float:
+        return float(self.rewards.sum())
+
+    @property
+    def error_norm(self) -> np.ndarray:
+        return np.linalg.norm(self.tracking_error, axis=1)
+
+    @property
+    def rms_error(self) -> float:
+        """RMS of |e_k| over the episode (m)."""
+        return float(np.sqrt(np.mean(self.error_norm**2)))
+
+    @property
+    def max_error(self) -> float:
+        return float(self.error_norm.max())
+
+    def summary(self) -> dict[str, float]:
+        return {"total_reward": self.total_reward, "rms_error": self.rms_error, "max_error": self.max_error}
+
+
+def run_episode(controller: Any, env: gym.Env, seed: int | None = None, options: dict | None = None) -> EpisodeRecord:
+    """Run one deterministic episode of ``controller`` on a RemusTracking ``env`` (not vectorised)."""
+    obs, info = env.reset(seed=seed, options=options)
+    times, states, refs = [info["t"]], [info["state"]], [info["reference"]]
+    errors, taus, rewards = [], [], []
+    done, diverged = False, False
+    while not done:
+        action, _ = controller.predict(obs, deterministic=True)
+        obs, reward, terminated, truncated, info = env.step(action)
+        times.append(info["t"])
+        states.append(info["state"])
+        refs.append(info["reference"])
+        errors.append(info["tracking_error"])
+        taus.append(info["tau"])
+        rewards.append(reward)
+        diverged = bool(info["diverged"])
+        done = terminated or truncated
+    return EpisodeRecord(
+        np.array(times), np.array(states), np.array(refs), np.array(errors), np.array(taus), np.array(rewards), diverged
+    )
+
+
+def plot_episodes(records: dict[str, EpisodeRecord], path: str | Path, title: str = "") -> Path:
+    """Paper-style figure (as Figs. 8-12): path against the reference, tracking error, thrust and rudder."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 2, figsize=(11, 8.5))
+    ax_path, ax_err, ax_thrust, ax_rudder = axes.ravel()
+    first = next(iter(records.values()))
+    ax_path.plot(first.reference[:, 0], first.reference[:, 1], "k--", lw=1.2, label="reference")
+    for i, (name, rec) in enumerate(records.items()):
+        color = f"C{i}"
+        ax_path.plot(rec.state[:, 0], rec.state[:, 1], color=color, lw=1.3, label=name)
+        ax_path.plot(rec.state[0, 0], rec.state[0, 1], "o", color=color)
+        ax_err.plot(rec.t[:-1], rec.error_norm, color=color, label=f"{name} (RMS {rec.rms_error:.2f} m)")
+        ax_thrust.plot(rec.t[:-1], rec.tau[:, 0], color=color, lw=0.9, label=name)
+        ax_rudder.plot(rec.t[:-1], np.degrees(rec.tau[:, 1]), color=color, lw=0.9, label=name)
+    ax_path.set(xlabel="x (m)", ylabel="y (m)", title="path against the reference")
+    ax_path.set_aspect("equal", adjustable="datalim")
+    ax_err.set(xlabel="t (s)", ylabel="|e| (m)", title="tracking error", yscale="log")
+    ax_thrust.set(xlabel="t (s)", ylabel="thrust (N)", title="thrust")
+    ax_rudder.set(xlabel="t (s)", ylabel="rudder (deg)", title="rudder angle")
+    for ax in axes.ravel():
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
