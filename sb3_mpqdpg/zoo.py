@@ -1,0 +1,123 @@
+"""rl_zoo3 launcher that knows MPQ-DPG: ``python -m sb3_mpqdpg.zoo {train,enjoy,optimize} ...``.
+
+    python -m sb3_mpqdpg.zoo train --algo mpqdpg --env RemusTracking-RT1-v0 \\
+        --conf-file zoo_configs/mpqdpg.yml -n 20000 --tensorboard-log runs --seed 0
+    python -m sb3_mpqdpg.zoo enjoy --algo mpqdpg --env RemusTracking-RT1-v0 -f logs --no-render
+    python -m sb3_mpqdpg.zoo optimize --algo mpqdpg --env RemusTracking-RT1-v0 \\
+        --conf-file zoo_configs/mpqdpg.yml -n 5000 --n-trials 20 --storage sqlite:///mpqdpg.db
+
+(also installed as the console script ``sb3-mpqdpg-zoo``). Following the maintainers' route for
+third-party algorithms (their SBX guide), the launcher adds to rl_zoo3's tables before handing
+every flag to rl_zoo3 unchanged:
+
+- ``mpqdpg`` (:class:`~sb3_mpqdpg.MPQDPG`) and ``ddpg_paper`` (:class:`~sb3_mpqdpg.baselines.PaperDDPG`,
+  SB3's DDPG with the paper's two learning rates) to ``rl_zoo3.utils.ALGOS``;
+- their Optuna samplers to ``rl_zoo3.hyperparams_opt`` (``optimize``);
+- ``noise_dt`` as a hyper-parameter next to ``noise_type``/``noise_std``: rl_zoo3 builds an
+  Ornstein-Uhlenbeck noise with SB3's default dt = 1e-2; the paper's process has dt = 1.
+
+Importing this module also registers the RemusTracking envs. Everything runs with denormal floats
+flushed to zero, for every algorithm alike (see ``sb3_mpqdpg.common.denormals``).
+"""
+
+from __future__ import annotations
+
+import sys
+from typing import Any
+
+import numpy as np
+import optuna
+from stable_baselines3.common.noise import NormalActionNoise, OrnsteinUhlenbeckActionNoise
+
+import sb3_mpqdpg  # noqa: F401  (registers the env ids)
+from sb3_mpqdpg.baselines import PaperDDPG
+from sb3_mpqdpg.common.denormals import flush_denormals
+from sb3_mpqdpg.mpqdpg import MPQDPG, ornstein_uhlenbeck_noise
+
+COMMANDS = ("train", "enjoy", "optimize")
+
+
+def sample_mpqdpg_params(trial: optuna.Trial, n_actions: int, n_envs: int, additional_args: dict) -> dict[str, Any]:
+    """Optuna sampler over MPQ-DPG's own hyper-parameters (in rl_zoo3's sampler format)."""
+    from rl_zoo3.hyperparams_opt import convert_offpolicy_params
+
+    hyperparams: dict[str, Any] = {
+        "n_actors": trial.suggest_int("n_actors", 1, 6),
+        "n_critics": trial.suggest_int("n_critics", 2, 6),
+        "critic_selection": trial.suggest_categorical("critic_selection", ["eabe", "random"]),
+        "learning_rate": trial.suggest_float("learning_rate", 1e-5, 3e-3, log=True),
+        "actor_learning_rate": trial.suggest_float("actor_learning_rate", 1e-5, 1e-3, log=True),
+        "critic_weight_decay": trial.suggest_categorical("critic_weight_decay", [0.0, 1e-4, 1e-3, 1e-2]),
+        "one_minus_gamma": trial.suggest_float("one_minus_gamma", 1e-4, 0.03, log=True),
+        "batch_size_pow": trial.suggest_int("batch_size_pow", 5, 8),
+        "net_arch": trial.suggest_categorical("net_arch", ["small", "medium", "big"]),
+    }
+    noise_type = trial.suggest_categorical("noise_type", ["ornstein-uhlenbeck", "normal", None])
+    noise_std = trial.suggest_float("noise_std", 0.05, 0.6)
+    if noise_type == "ornstein-uhlenbeck":
+        hyperparams["action_noise"] = ornstein_uhlenbeck_noise(n_actions, sigma=noise_std)
+    elif noise_type == "normal":
+        hyperparams["action_noise"] = NormalActionNoise(np.zeros(n_actions), noise_std * np.ones(n_actions))
+    else:
+        hyperparams["action_noise"] = None
+    return convert_offpolicy_params(hyperparams)
+
+
+def _with_noise_dt(preprocess):
+    """Wrap ``ExperimentManager._preprocess_action_noise`` so that ``noise_dt`` sets the OU time step."""
+
+    def wrapper(self, hyperparams, saved_hyperparams, env):
+        noise_dt = hyperparams.pop("noise_dt", None)
+        hyperparams = preprocess(self, hyperparams, saved_hyperparams, env)
+        if noise_dt is not None:
+            noise = hyperparams.get("action_noise")
+            if not isinstance(noise, OrnsteinUhlenbeckActionNoise):
+                raise ValueError("noise_dt needs noise_type: ornstein-uhlenbeck")
+            noise._dt = float(noise_dt)
+        return hyperparams
+
+    wrapper._sb3_mpqdpg = True  # type: ignore[attr-defined]
+    return wrapper
+
+
+def register_with_zoo() -> None:
+    """Make ``mpqdpg`` and ``ddpg_paper`` known algorithms of rl_zoo3 (idempotent)."""
+    import rl_zoo3.exp_manager
+    import rl_zoo3.hyperparams_opt
+    import rl_zoo3.utils
+    from rl_zoo3.hyperparams_opt import sample_td3_params
+
+    # rl_zoo3.train, .enjoy and .exp_manager imported these very dicts by name
+    rl_zoo3.utils.ALGOS["mpqdpg"] = MPQDPG
+    rl_zoo3.utils.ALGOS["ddpg_paper"] = PaperDDPG
+    rl_zoo3.hyperparams_opt.HYPERPARAMS_SAMPLER["mpqdpg"] = sample_mpqdpg_params
+    rl_zoo3.hyperparams_opt.HYPERPARAMS_SAMPLER["ddpg_paper"] = sample_td3_params
+    rl_zoo3.hyperparams_opt.HYPERPARAMS_CONVERTER["mpqdpg"] = rl_zoo3.hyperparams_opt.convert_offpolicy_params
+    rl_zoo3.hyperparams_opt.HYPERPARAMS_CONVERTER["ddpg_paper"] = rl_zoo3.hyperparams_opt.convert_offpolicy_params
+    manager = rl_zoo3.exp_manager.ExperimentManager
+    if not getattr(manager._preprocess_action_noise, "_sb3_mpqdpg", False):
+        manager._preprocess_action_noise = _with_noise_dt(manager._preprocess_action_noise)
+
+
+def main(argv: list[str] | None = None) -> None:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if not argv or argv[0] not in COMMANDS:
+        sys.stderr.write(f"usage: python -m sb3_mpqdpg.zoo {{{','.join(COMMANDS)}}} [rl_zoo3 flags ...]\n")
+        raise SystemExit(2)
+    command, rest = argv[0], argv[1:]
+    register_with_zoo()
+    import rl_zoo3.enjoy
+    import rl_zoo3.train
+
+    if command == "optimize":
+        command, rest = "train", ["-optimize", *rest]
+    sys.argv = [f"sb3_mpqdpg.zoo {command}", *rest]
+    with flush_denormals(True):
+        if command == "train":
+            rl_zoo3.train.train()
+        else:
+            rl_zoo3.enjoy.enjoy()
+
+
+if __name__ == "__main__":
+    main()
