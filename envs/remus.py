@@ -147,11 +147,13 @@ def input_matrix(phi: np.ndarray, coeffs: RemusCoefficients) -> np.ndarray:
     return np.array([[1.0, 0.0], [0.0, coeffs.Yuud * u * u], [0.0, coeffs.Nuud * u * u]])
 
 
-def _rhs(psi, u, v, r, thrust, rudder, k):
+def _rhs(psi, u, v, r, thrust, rudder, k, cos=math.cos, sin=math.sin):
     """Scalar right-hand side of eq. (1)-(2): returns (xdot, ydot, psidot, udot, vdot, rdot).
 
     Plain float arithmetic: for a 6-state model this is many times faster than small numpy
-    matrix products, and it is the hot path of the simulator.
+    matrix products, and it is the hot path of the simulator. Only arithmetic, ``abs``, ``cos`` and
+    ``sin`` are used, so symbolic types (CasADi ``SX``/``MX`` with their ``cos``/``sin``) go
+    through it too: that is how the NMPC controller gets the exact same model.
     """
     (i11, i22, i23, i32, i33, kv, kr, ku, Xu, Xuu,
      Yv, Yuv, Yvv, Yr, Yur, Yrr, Yuud, Nv, Nuv, Nvv, Nr, Nur, Nrr, Nuud) = k  # fmt: skip
@@ -164,8 +166,8 @@ def _rhs(psi, u, v, r, thrust, rudder, k):
     f1 = thrust - c1 * r + (Xu + Xuu * abs(u)) * u
     f2 = Yuud * uu * rudder - c2 * r + (Yv + Yuv * u + Yvv * av) * v + (Yr + Yur * u + Yrr * ar) * r
     f3 = Nuud * uu * rudder + c1 * u + c2 * v + (Nv + Nuv * u + Nvv * av) * v + (Nr + Nur * u + Nrr * ar) * r
-    cs = math.cos(psi)
-    sn = math.sin(psi)
+    cs = cos(psi)
+    sn = sin(psi)
     return (cs * u - sn * v, sn * u + cs * v, r, i11 * f1, i22 * f2 + i23 * f3, i32 * f2 + i33 * f3)
 
 
@@ -209,21 +211,21 @@ def integrate(
     return _integrate(x, y, psi, u, v, r, float(tau[0]), float(tau[1]), dt, coeffs._scalar_constants, method, substeps)
 
 
-def _integrate(x, y, psi, u, v, r, thrust, rudder, dt, k, method, substeps):
-    """:func:`integrate` without argument checks (the simulator's hot path)."""
+def _integrate(x, y, psi, u, v, r, thrust, rudder, dt, k, method, substeps, cos=math.cos, sin=math.sin):
+    """:func:`integrate` without argument checks (the simulator's hot path; symbolic types too)."""
     h = dt / substeps
     if method == "euler":
         for _ in range(substeps):
-            dx, dy, dpsi, du, dv, dr = _rhs(psi, u, v, r, thrust, rudder, k)
+            dx, dy, dpsi, du, dv, dr = _rhs(psi, u, v, r, thrust, rudder, k, cos, sin)
             x, y, psi, u, v, r = x + h * dx, y + h * dy, psi + h * dpsi, u + h * du, v + h * dv, r + h * dr
         return x, y, psi, u, v, r
     h2 = 0.5 * h
     h6 = h / 6.0
     for _ in range(substeps):
-        a = _rhs(psi, u, v, r, thrust, rudder, k)
-        b = _rhs(psi + h2 * a[2], u + h2 * a[3], v + h2 * a[4], r + h2 * a[5], thrust, rudder, k)
-        c = _rhs(psi + h2 * b[2], u + h2 * b[3], v + h2 * b[4], r + h2 * b[5], thrust, rudder, k)
-        d = _rhs(psi + h * c[2], u + h * c[3], v + h * c[4], r + h * c[5], thrust, rudder, k)
+        a = _rhs(psi, u, v, r, thrust, rudder, k, cos, sin)
+        b = _rhs(psi + h2 * a[2], u + h2 * a[3], v + h2 * a[4], r + h2 * a[5], thrust, rudder, k, cos, sin)
+        c = _rhs(psi + h2 * b[2], u + h2 * b[3], v + h2 * b[4], r + h2 * b[5], thrust, rudder, k, cos, sin)
+        d = _rhs(psi + h * c[2], u + h * c[3], v + h * c[4], r + h * c[5], thrust, rudder, k, cos, sin)
         x += h6 * (a[0] + 2.0 * (b[0] + c[0]) + d[0])
         y += h6 * (a[1] + 2.0 * (b[1] + c[1]) + d[1])
         psi += h6 * (a[2] + 2.0 * (b[2] + c[2]) + d[2])

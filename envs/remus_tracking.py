@@ -89,6 +89,11 @@ class RemusTrackingEnv(gym.Env):
         render_mode: str | None = None,
     ):
         super().__init__()
+        self._init_kwargs = dict(
+            trajectory=trajectory, Ts=Ts, episode_steps=episode_steps, H=H, thrust_bounds=thrust_bounds,
+            max_rudder=max_rudder, initial_state_ranges=initial_state_ranges, position_bounds=position_bounds,
+            integrator=integrator, substeps=substeps, coefficients=coefficients, render_mode=render_mode,
+        )  # fmt: skip
         if not (isinstance(Ts, (int, float)) and math.isfinite(Ts) and Ts > 0):
             raise ValueError(f"Ts must be a positive finite number of seconds, got {Ts!r}")
         if not (isinstance(episode_steps, (int, np.integer)) and episode_steps >= 1):
@@ -201,6 +206,10 @@ class RemusTrackingEnv(gym.Env):
         return TrackingTask(reference, ranges, bounds)
 
     # ------------------------------------------------------------------ public helpers
+    def spawn(self, **overrides: Any) -> RemusTrackingEnv:
+        """A new env with this one's constructor arguments, some replaced (e.g. ``episode_steps=200``)."""
+        return RemusTrackingEnv(**{**self._init_kwargs, **overrides})
+
     @property
     def time(self) -> float:
         """Time of the current state in seconds."""

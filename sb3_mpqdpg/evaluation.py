@@ -72,25 +72,32 @@ def run_episode(controller: Any, env: gym.Env, seed: int | None = None, options:
 
 
 def plot_episodes(records: dict[str, EpisodeRecord], path: str | Path, title: str = "") -> Path:
-    """Paper-style figure (as Figs. 8-12): path against the reference, tracking error, thrust and rudder."""
+    """Paper-style figure (as Figs. 8-12): path against the reference, x and y against time,
+    tracking error, thrust and rudder. Several controllers share each panel."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(2, 2, figsize=(11, 8.5))
-    ax_path, ax_err, ax_thrust, ax_rudder = axes.ravel()
+    fig, axes = plt.subplots(3, 2, figsize=(12, 12))
+    ax_path, ax_x, ax_y, ax_err, ax_thrust, ax_rudder = axes.ravel()
     first = next(iter(records.values()))
     ax_path.plot(first.reference[:, 0], first.reference[:, 1], "k--", lw=1.2, label="reference")
+    ax_x.plot(first.t, first.reference[:, 0], "k--", lw=1.2, label="reference")
+    ax_y.plot(first.t, first.reference[:, 1], "k--", lw=1.2, label="reference")
     for i, (name, rec) in enumerate(records.items()):
         color = f"C{i}"
         ax_path.plot(rec.state[:, 0], rec.state[:, 1], color=color, lw=1.3, label=name)
         ax_path.plot(rec.state[0, 0], rec.state[0, 1], "o", color=color)
+        ax_x.plot(rec.t, rec.state[:, 0], color=color, lw=1.1, label=name)
+        ax_y.plot(rec.t, rec.state[:, 1], color=color, lw=1.1, label=name)
         ax_err.plot(rec.t[:-1], rec.error_norm, color=color, label=f"{name} (RMS {rec.rms_error:.2f} m)")
         ax_thrust.plot(rec.t[:-1], rec.tau[:, 0], color=color, lw=0.9, label=name)
         ax_rudder.plot(rec.t[:-1], np.degrees(rec.tau[:, 1]), color=color, lw=0.9, label=name)
     ax_path.set(xlabel="x (m)", ylabel="y (m)", title="path against the reference")
     ax_path.set_aspect("equal", adjustable="datalim")
+    ax_x.set(xlabel="t (s)", ylabel="x (m)", title="x")
+    ax_y.set(xlabel="t (s)", ylabel="y (m)", title="y")
     ax_err.set(xlabel="t (s)", ylabel="|e| (m)", title="tracking error", yscale="log")
     ax_thrust.set(xlabel="t (s)", ylabel="thrust (N)", title="thrust")
     ax_rudder.set(xlabel="t (s)", ylabel="rudder (deg)", title="rudder angle")
@@ -102,6 +109,6 @@ def plot_episodes(records: dict[str, EpisodeRecord], path: str | Path, title: st
     fig.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=100)
     plt.close(fig)
     return path

@@ -1,0 +1,137 @@
+"""One evaluation path for every controller: ``python -m sb3_mpqdpg.evaluate CONTROLLER [CONTROLLER ...]``.
+
+    python -m sb3_mpqdpg.evaluate los-pid pidnn rbf-nn nmpc --env RemusTracking-RT1-v0 --episodes 20 --seed 0
+    python -m sb3_mpqdpg.evaluate demo_output/mpqdpg_RT1.zip los-pid --start paper --ts 0.02 --out eval_output
+
+A CONTROLLER is a classical controller's name (``los-pid``, ``pidnn``, ``rbf-nn``, ``nmpc``) or a saved
+SB3 model (``path.zip``, loaded as MPQDPG; ``ddpg:path.zip``, ``td3:path.zip``, ``ddpg_paper:path.zip``
+for the others). Episode i starts from ``reset(seed=SEED + i)`` (the paper's random starts), or from
+a fixed state with ``--start paper`` (eta = [16, -1, pi/3], phi = [1, 0.1, 0]) or
+``--start x,y,psi,u,v,r``. ``--ts`` changes the control period (the episode stays 100 s long).
+
+Prints, per controller: total reward (mean, std, best), RMS and max tracking error, control effort
+(mean |thrust|, mean |rudder|) and the time spent in saturation; writes ``OUT/summary.csv``
+(one row per episode) and ``OUT/<env>.png``, the paper-style figure of every controller's first
+episode in one set of panels (as Figs. 9-12).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+import sb3_mpqdpg  # noqa: F401  (registers the env ids)
+from sb3_mpqdpg.callbacks import episode_metrics
+from sb3_mpqdpg.controllers import CONTROLLERS, make_controller
+from sb3_mpqdpg.evaluation import EpisodeRecord, plot_episodes, run_episode
+
+PAPER_START = {"eta": [16.0, -1.0, math.pi / 3], "phi": [1.0, 0.1, 0.0]}
+
+
+def load_model(spec: str) -> Any:
+    """``[algo:]path.zip`` to a loaded SB3 model (MPQDPG by default)."""
+    from stable_baselines3 import DDPG, TD3
+
+    from sb3_mpqdpg import MPQDPG
+    from sb3_mpqdpg.baselines import PaperDDPG
+
+    algos = {"mpqdpg": MPQDPG, "ddpg": DDPG, "td3": TD3, "ddpg_paper": PaperDDPG}
+    algo, _, path = spec.rpartition(":") if ":" in spec and spec.split(":", 1)[0] in algos else ("mpqdpg", "", spec)
+    if not Path(path).exists() and not Path(path + ".zip").exists():
+        raise ValueError(f"no saved model at {path!r} (and {spec!r} is not a controller: {sorted(CONTROLLERS)})")
+    return algos[algo].load(path, device="cpu")
+
+
+def build(spec: str, env: gym.Env) -> tuple[str, Any]:
+    if spec in CONTROLLERS:
+        return spec, make_controller(spec, env)
+    if spec.endswith(".zip") or ":" in spec or Path(spec + ".zip").exists():
+        return Path(spec.split(":")[-1]).stem, load_model(spec)
+    raise ValueError(f"unknown controller {spec!r}: use one of {sorted(CONTROLLERS)} or a saved model path.zip")
+
+
+def parse_start(text: str | None) -> dict | None:
+    if text is None or text == "random":
+        return None
+    if text == "paper":
+        return PAPER_START
+    try:
+        values = [float(v) for v in text.split(",")]
+    except ValueError:
+        values = []
+    if len(values) != 6 or not all(map(math.isfinite, values)):
+        raise ValueError(f"--start must be 'random', 'paper' or six numbers x,y,psi,u,v,r; got {text!r}")
+    return {"eta": values[:3], "phi": values[3:]}
+
+
+def evaluate(specs: list[str], env_id: str, episodes: int, seed: int, start: dict | None = None,
+             ts: float | None = None, out: str | Path | None = "eval_output", plot: bool = True) -> dict[str, list[EpisodeRecord]]:  # fmt: skip
+    """Run every controller for ``episodes`` episodes on the same starts; print, save and plot."""
+    if episodes < 1:
+        raise ValueError(f"episodes must be >= 1, got {episodes}")
+    env_kwargs = {} if ts is None else {"Ts": ts, "episode_steps": round(100.0 / ts)}
+    results: dict[str, list[EpisodeRecord]] = {}
+    for spec in specs:
+        env = gym.make(env_id, **env_kwargs)
+        name, controller = build(spec, env)
+        results[name] = [run_episode(controller, env, seed=seed + i, options=start) for i in range(episodes)]
+    space = gym.make(env_id, **env_kwargs).action_space
+    low, high = space.low.astype(np.float64), space.high.astype(np.float64)
+    rows = []
+    header = (f"{'controller':14s} {'reward mean':>12s} {'std':>9s} {'best':>10s} {'RMS e (m)':>10s} {'max e (m)':>10s} "
+              f"{'|thrust| N':>10s} {'|rudder| deg':>12s} {'sat. thrust':>11s} {'sat. rudder':>11s}")  # fmt: skip
+    print(f"# {env_id}, {episodes} episode(s), seed {seed}, start {'random' if start is None else start}"
+          + ("" if ts is None else f", Ts {ts} s"))  # fmt: skip
+    print(header)
+    for name, records in results.items():
+        metrics = [episode_metrics(r.tracking_error, r.tau, low, high) for r in records]
+        totals = np.array([r.total_reward for r in records])
+        for i, (r, m) in enumerate(zip(records, metrics)):
+            rows.append({"controller": name, "episode": i, "seed": seed + i, "total_reward": r.total_reward, **m,
+                         "diverged": r.diverged})  # fmt: skip
+        mean = {k: float(np.mean([m[k] for m in metrics])) for k in metrics[0]}
+        print(f"{name:14s} {totals.mean():12.1f} {totals.std():9.1f} {totals.max():10.1f} {mean['rms_error']:10.3f} "
+              f"{max(m['max_error'] for m in metrics):10.2f} {mean['mean_abs_thrust']:10.2f} "
+              f"{math.degrees(mean['mean_abs_rudder']):12.2f} {100 * mean['thrust_saturation_fraction']:10.1f}% "
+              f"{100 * mean['rudder_saturation_fraction']:10.1f}%")  # fmt: skip
+    if out is not None:
+        out = Path(out)
+        out.mkdir(parents=True, exist_ok=True)
+        with open(out / "summary.csv", "w", newline="") as f:
+            writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+            writer.writeheader()
+            writer.writerows(rows)
+        if plot:
+            figure = plot_episodes({name: recs[0] for name, recs in results.items()}, out / f"{env_id}.png",
+                                   title=f"{env_id}: first episode (seed {seed})")  # fmt: skip
+            print(f"figure: {figure}")
+        print(f"per-episode results: {out / 'summary.csv'}")
+    return results
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("controllers", nargs="+", help=f"controller names {sorted(CONTROLLERS)} or saved models [algo:]path.zip")
+    parser.add_argument("--env", default="RemusTracking-RT1-v0")
+    parser.add_argument("--episodes", type=int, default=20)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--start", default="random", help="'random' (default), 'paper' or x,y,psi,u,v,r")
+    parser.add_argument("--ts", type=float, default=None, help="control period in s (default: the env's 0.1)")
+    parser.add_argument("--out", default="eval_output")
+    parser.add_argument("--no-plot", action="store_true")
+    args = parser.parse_args(argv)
+    try:
+        evaluate(args.controllers, args.env, args.episodes, args.seed, parse_start(args.start), args.ts, args.out,
+                 plot=not args.no_plot)  # fmt: skip
+    except ValueError as exc:
+        parser.error(str(exc))
+
+
+if __name__ == "__main__":
+    main()
