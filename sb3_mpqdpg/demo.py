@@ -1,7 +1,7 @@
 """The main job (``make demo``): train MPQ-DPG on the REMUS RT1 task, evaluate it and plot it.
 
-    python -m sb3_mpqdpg.demo [--timesteps 100000] [--trajectory RT1] [--n-actors 2] [--n-critics 2]
-                              [--out demo_output] [--seed 0]
+    python -m sb3_mpqdpg.demo [--timesteps 150000] [--trajectory RT1] [--n-actors 2] [--n-critics 2]
+                              [--out demo_output] [--seed 0] [--threads 1] [--resume]
 
 Trains ``MPQDPG`` with the paper's hyper-parameters (a progress bar on the terminal, TensorBoard
 logs under ``OUT/tensorboard``; watch with ``tensorboard --logdir OUT/tensorboard``), saves the
@@ -10,8 +10,8 @@ episode from the paper's fixed start (eta = [16, -1, pi/3], phi = [1, 0.1, 0] on
 the paper's start region on RT2), prints its total reward and RMS tracking error and writes
 ``OUT/demo_<trajectory>.png``: path against reference, tracking error, thrust and rudder over time.
 
-The default budget (100 000 steps, 100 episodes) takes about 15 minutes on two CPU cores; the
-paper trains for 1 500 000 steps (``--timesteps 1500000``). A run is checkpointed every
+The default budget (150 000 steps, 150 episodes) takes about 15 minutes on one CPU core (about
+190 steps/s); the paper trains for 1 500 000 steps (``--timesteps 1500000``). A run is checkpointed every
 ``--checkpoint-freq`` steps and a second run with ``--resume`` continues from the last checkpoint.
 """
 
@@ -23,6 +23,7 @@ import time
 from pathlib import Path
 
 import gymnasium as gym
+import torch as th
 from stable_baselines3.common.callbacks import CheckpointCallback
 
 import sb3_mpqdpg  # noqa: F401  (registers the env ids)
@@ -38,7 +39,10 @@ FIXED_STARTS = {
 
 def parse_args(argv=None) -> argparse.Namespace:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--timesteps", type=int, default=100_000, help="training budget in env steps")
+    parser.add_argument("--timesteps", type=int, default=150_000, help="training budget in env steps")
+    parser.add_argument("--threads", type=int, default=1,
+                        help="torch threads (1: with 400-300 nets two threads are only ~13%% faster here, "
+                             "and much slower when another process uses the CPU)")  # fmt: skip
     parser.add_argument("--trajectory", choices=sorted(FIXED_STARTS), default="RT1")
     parser.add_argument("--n-actors", type=int, default=2)
     parser.add_argument("--n-critics", type=int, default=2)
@@ -49,11 +53,14 @@ def parse_args(argv=None) -> argparse.Namespace:
     args = parser.parse_args(argv)
     if args.timesteps < 1:
         parser.error("--timesteps must be >= 1")
+    if args.threads < 1:
+        parser.error("--threads must be >= 1")
     return args
 
 
 def main(argv=None) -> dict[str, float]:
     args = parse_args(argv)
+    th.set_num_threads(args.threads)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     env_id = f"RemusTracking-{args.trajectory}-v0"
