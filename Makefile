@@ -13,7 +13,7 @@ DEMO_ARGS ?=
 $(STAMP): setup.cfg pyproject.toml constraints.txt
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -c constraints.txt -e ".[dev,zoo,control]"
+	$(PY) -m pip install --quiet -c constraints.txt -e ".[dev,zoo,control,experiments]"
 	touch $(STAMP)
 
 install: $(STAMP)

@@ -23,6 +23,7 @@ flushed to zero, for every algorithm alike (see ``sb3_mpqdpg.common.denormals``)
 from __future__ import annotations
 
 import sys
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -121,3 +122,41 @@ def main(argv: list[str] | None = None) -> None:
 
 if __name__ == "__main__":
     main()
+
+
+def load_hyperparams(conf_file: str | Path, env_id: str, n_actions: int) -> dict[str, Any]:
+    """The constructor keyword arguments of one env block of a zoo config, as rl_zoo3 would build them.
+
+    Handles what this project's configs use: ``policy_kwargs`` (a Python string), ``noise_type`` /
+    ``noise_std`` / ``noise_dt`` (to an ``ActionNoise``), and drops what belongs to the launcher
+    (``n_timesteps``, ``policy``, ``callback``). Scripts (the experiment runner) read the configs
+    through this, so the hyper-parameters live only in ``zoo_configs/`` and the class defaults.
+    """
+    import yaml
+    from torch import nn  # noqa: F401  (names for policy_kwargs strings, as in rl_zoo3)
+
+    with open(conf_file) as f:
+        blocks = yaml.safe_load(f)
+    if env_id not in blocks:
+        raise ValueError(f"{conf_file} has no block for {env_id!r} (it has {sorted(blocks)})")
+    params = dict(blocks[env_id])
+    for key in ("n_timesteps", "policy", "callback"):
+        params.pop(key, None)
+    unsupported = {"normalize", "n_envs", "frame_stack", "env_wrapper", "vec_env_wrapper"} & set(params)
+    if unsupported:
+        raise ValueError(f"{conf_file}: {sorted(unsupported)} are not supported outside rl_zoo3")
+    if isinstance(params.get("policy_kwargs"), str):
+        params["policy_kwargs"] = eval(params["policy_kwargs"])
+    noise_type = params.pop("noise_type", None)
+    noise_std = params.pop("noise_std", None)
+    noise_dt = params.pop("noise_dt", None)
+    if noise_type is not None:
+        if noise_std is None:
+            raise ValueError(f"{conf_file}: noise_type needs noise_std")
+        if "ornstein-uhlenbeck" in noise_type:
+            params["action_noise"] = ornstein_uhlenbeck_noise(n_actions, sigma=noise_std, dt=1e-2 if noise_dt is None else noise_dt)
+        elif "normal" in noise_type:
+            params["action_noise"] = NormalActionNoise(np.zeros(n_actions), noise_std * np.ones(n_actions))
+        else:
+            raise ValueError(f"{conf_file}: unknown noise_type {noise_type!r}")
+    return params

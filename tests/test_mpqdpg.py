@@ -257,6 +257,12 @@ def test_same_seed_same_results():
     assert not all(th.equal(a[k], c[k]) for k in a)
 
 
+def test_the_callers_policy_kwargs_are_left_alone():
+    policy_kwargs = {"net_arch": [8, 8]}
+    make(policy_kwargs=policy_kwargs)
+    assert policy_kwargs == {"net_arch": [8, 8]}
+
+
 def test_get_set_parameters():
     a, b = make(seed=0), make(seed=1)
     b.set_parameters(a.get_parameters())

@@ -181,6 +181,7 @@ class MPQDPG(OffPolicyAlgorithm):
 
     def _setup_model(self) -> None:
         self.actor_lr_schedule = FloatSchedule(self.actor_learning_rate)
+        self.policy_kwargs = dict(self.policy_kwargs)  # never change the caller's dict
         self.policy_kwargs.update(
             n_actors=self.n_actors,
             n_critics=self.n_critics,

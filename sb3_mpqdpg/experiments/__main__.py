@@ -1,0 +1,48 @@
+"""``python -m sb3_mpqdpg.experiments {run,report} SPEC [--out DIR] [--address ADDR]``.
+
+    python -m sb3_mpqdpg.experiments run experiments/publish.yml            # on this machine, one run per core
+    python -m sb3_mpqdpg.experiments run experiments/publish.yml --address auto   # on an existing Ray cluster
+    python -m sb3_mpqdpg.experiments report experiments/publish.yml
+
+Results go to ``--out`` (default ``~/sb3_mpqdpg_results/<spec name>``, outside the work tree so that
+long runs survive a fresh checkout). A second ``run`` skips finished runs and resumes the others.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from sb3_mpqdpg.experiments.report import report
+from sb3_mpqdpg.experiments.runner import run_spec
+from sb3_mpqdpg.experiments.spec import load_spec
+
+
+def default_out(name: str) -> Path:
+    return Path.home() / "sb3_mpqdpg_results" / name
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("command", choices=["run", "report"])
+    parser.add_argument("spec")
+    parser.add_argument("--out", default=None, help="results folder (default ~/sb3_mpqdpg_results/<name>)")
+    parser.add_argument("--address", default=None, help="address of an existing Ray cluster ('auto' to find it)")
+    parser.add_argument("--num-cpus", type=int, default=None, help="runs at once on this machine (default: cores)")
+    parser.add_argument("--executor", choices=["ray", "serial"], default="ray", help="'serial': no Ray, one run after the other")
+    parser.add_argument("--figures", default=None, help="where report writes its figures (default OUT/figures)")
+    args = parser.parse_args(argv)
+    try:
+        spec = load_spec(args.spec)
+    except ValueError as exc:
+        parser.error(str(exc))
+    out = Path(args.out) if args.out else default_out(spec.name)
+    if args.command == "run":
+        results = run_spec(spec, out, address=args.address, num_cpus=args.num_cpus, executor=args.executor)
+        print(f"{len(results)} of {len(spec.runs())} runs finished; results in {out}")
+    else:
+        print(report(spec, out, Path(args.figures) if args.figures else None))
+
+
+if __name__ == "__main__":
+    main()

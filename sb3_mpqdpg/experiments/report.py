@@ -1,0 +1,238 @@
+"""Table I and the figures of the paper, from whatever runs of a spec have written episodes.
+
+Definitions (Section V-A): R is, per episode, the total reward averaged over the seeds;
+R_best = max R; R_av and STD-DEV_R are the mean and the (population) standard deviation of R over
+the last two-thirds of the episodes (the paper's [500, 1500] of 1500: here episodes E/3 + 1 .. E);
+IR_n = 1 - R_av(n) / R_av(baseline). Seeds are cut to the episodes they all have.
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from sb3_mpqdpg.experiments.spec import RunConfig, Spec
+
+#: Table I of the paper: (R_best, R_av, STD-DEV_R, IR_n) per trajectory and algorithm.
+PAPER_TABLE_I = {
+    "RT1": {"DDPG": (-333.16, -2500.8, 4720.1, None), 2: (-207.29, -416.11, 326.471, 0.83), 3: (-192.53, -362.95, 319.65, 0.86),
+            4: (-192.46, -330.26, 96.45, 0.87), 5: (-133.94, -311.14, 68.92, 0.88), 6: (-105.59, -282.52, 83.22, 0.89)},
+    "RT2": {"DDPG": (-281.91, -15746.1, 44999.9, None), 2: (-187.93, -601.33, 2795.5, 0.96), 3: (-141.47, -244.21, 166.30, 0.98),
+            4: (-137.52, -267.49, 70.09, 0.98), 5: (-117.95, -243.04, 88.51, 0.99), 6: (-101.56, -274.83, 81.25, 0.98)},
+}  # fmt: skip
+
+
+def read_rewards(folder: Path) -> np.ndarray:
+    path = folder / "episodes.csv"
+    if not path.exists():
+        return np.zeros(0)
+    with open(path, newline="") as f:
+        return np.array([float(r["total_reward"]) for r in csv.DictReader(f)])
+
+
+def read_eval(folder: Path) -> tuple[np.ndarray, np.ndarray]:
+    path = folder / "eval.csv"
+    if not path.exists():
+        return np.zeros(0), np.zeros(0)
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    return np.array([int(r["episode"]) for r in rows]), np.array([float(r["eval_reward"]) for r in rows])
+
+
+@dataclass
+class Row:
+    variant: str
+    trajectory: str
+    seeds: int
+    episodes: int
+    R: np.ndarray  # [episodes] seed-averaged total reward
+    per_seed: np.ndarray  # [seeds, episodes]
+
+    @property
+    def window(self) -> np.ndarray:
+        return self.R[len(self.R) // 3 :]
+
+    @property
+    def R_best(self) -> float:
+        return float(self.R.max())
+
+    @property
+    def R_av(self) -> float:
+        return float(self.window.mean())
+
+    @property
+    def std(self) -> float:
+        return float(self.window.std())
+
+
+def table_rows(spec: Spec, out: Path) -> tuple[dict[tuple[str, str], Row], list[str]]:
+    """Rows per (trajectory, variant) from the runs' CSVs, and what is missing."""
+    groups: dict[tuple[str, str], list[RunConfig]] = {}
+    for cfg in spec.runs():
+        groups.setdefault((cfg.trajectory, cfg.variant), []).append(cfg)
+    rows, missing = {}, []
+    for key, cfgs in groups.items():
+        series = []
+        for cfg in cfgs:
+            rewards = read_rewards(cfg.folder(out))
+            done = (cfg.folder(out) / "done.json").exists()
+            if len(rewards) < cfg.episodes or not done:
+                missing.append(f"{cfg.trajectory}/{cfg.variant}/seed_{cfg.seed}: {len(rewards)} of {cfg.episodes} episodes")
+            if len(rewards):
+                series.append(rewards)
+        if not series:
+            continue
+        n = min(len(s) for s in series)
+        per_seed = np.stack([s[:n] for s in series])
+        rows[key] = Row(key[1], key[0], len(series), n, per_seed.mean(axis=0), per_seed)
+    return rows, missing
+
+
+def improvement_rate(row: Row, baseline: Row | None) -> float | None:
+    if baseline is None or baseline.R_av == 0:
+        return None
+    return 1.0 - row.R_av / baseline.R_av
+
+
+def _paper_key(spec: Spec, variant: str):
+    if variant == spec.baseline:
+        return "DDPG"
+    v = spec.variants[variant]
+    hp = v.get("hyperparams", {})
+    if v["algo"] != "mpqdpg" or hp.get("critic_selection", "eabe") != "eabe":
+        return None
+    n, m = hp.get("n_actors", 2), hp.get("n_critics", 2)
+    return n if n == m else None
+
+
+def markdown_table(spec: Spec, out: Path) -> str:
+    rows, missing = table_rows(spec, out)
+    lines = []
+    for trajectory in spec.trajectories:
+        base = rows.get((trajectory, spec.baseline)) if spec.baseline else None
+        lines += [f"### {trajectory}", "",
+                  "| variant | seeds | episodes | R_best | R_av | STD-DEV_R | IR_n | paper R_best | paper R_av | paper STD-DEV_R | paper IR_n |",
+                  "|---|---|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
+        for variant in spec.variants:
+            row = rows.get((trajectory, variant))
+            if row is None:
+                continue
+            ir = improvement_rate(row, base) if variant != spec.baseline else None
+            paper = PAPER_TABLE_I[trajectory].get(_paper_key(spec, variant))
+            p = ["-"] * 4 if paper is None else [f"{v:.2f}" if v is not None else "-" for v in paper]
+            lines.append(f"| {variant} | {row.seeds} | {row.episodes} | {row.R_best:.1f} | {row.R_av:.1f} | {row.std:.1f} | "
+                         f"{'-' if ir is None else f'{ir:.2f}'} | {' | '.join(p)} |")  # fmt: skip
+        lines.append("")
+    if missing:
+        lines += ["Missing or unfinished:", ""] + [f"- {m}" for m in missing] + [""]
+    return "\n".join(lines)
+
+
+def _smooth(x: np.ndarray, k: int) -> np.ndarray:
+    if k <= 1 or len(x) < k:
+        return x
+    return np.convolve(x, np.ones(k) / k, mode="valid")
+
+
+def figures(spec: Spec, out: Path, folder: Path) -> list[Path]:
+    """Figs. 5-8 of the paper (and the deterministic-evaluation curves) into ``folder``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows, _ = table_rows(spec, out)
+    folder.mkdir(parents=True, exist_ok=True)
+    written = []
+    for trajectory in spec.trajectories:
+        mine = {v: rows[(trajectory, v)] for v in spec.variants if (trajectory, v) in rows}
+        if not mine:
+            continue
+        k = max(1, min(10, min(r.episodes for r in mine.values()) // 10))
+        # Fig. 5: one trial per algorithm; Fig. 6: seed average with a min-max band
+        for name, per_trial in (("fig5_learning_curves", True), ("fig6_performance", False)):
+            fig, ax = plt.subplots(figsize=(8, 5))
+            for i, (variant, row) in enumerate(mine.items()):
+                if per_trial:
+                    ax.plot(np.arange(1, row.episodes + 1), row.per_seed[0], color=f"C{i}", lw=0.8, label=variant)
+                else:
+                    x = np.arange(1, row.episodes + 1)[k - 1 :]
+                    ax.plot(x, _smooth(row.R, k), color=f"C{i}", label=f"{variant} ({row.seeds} seeds)")
+                    ax.fill_between(x, _smooth(row.per_seed.min(0), k), _smooth(row.per_seed.max(0), k), color=f"C{i}", alpha=0.15)
+            ax.set(xlabel="episode", ylabel="total reward", yscale="symlog",
+                   title=f"{trajectory}: " + ("one learning trial (seed of the first run)" if per_trial else f"average total reward, {k}-episode moving mean, min-max over seeds"))  # fmt: skip
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=8)
+            fig.tight_layout()
+            written.append(folder / f"{name}_{trajectory}.png")
+            fig.savefig(written[-1], dpi=100)
+            plt.close(fig)
+        # Fig. 7: EABE against random critic selection
+        pairs = [(v, e) for v in mine for e in mine
+                 if spec.variants[v].get("hyperparams", {}).get("critic_selection") == "random"
+                 and spec.variants[e]["algo"] == "mpqdpg" and spec.variants[e].get("hyperparams", {}).get("critic_selection", "eabe") == "eabe"
+                 and {k2: w for k2, w in spec.variants[e].get("hyperparams", {}).items() if k2 != "critic_selection"}
+                 == {k2: w for k2, w in spec.variants[v].get("hyperparams", {}).items() if k2 != "critic_selection"}]  # fmt: skip
+        if pairs:
+            fig, ax = plt.subplots(figsize=(8, 5))
+            for i, (rand, eabe) in enumerate(pairs):
+                for j, variant in enumerate((eabe, rand)):
+                    row = mine[variant]
+                    ax.plot(np.arange(1, row.episodes + 1)[k - 1 :], _smooth(row.R, k), color=f"C{2 * i + j}", label=variant)
+            ax.set(xlabel="episode", ylabel="average total reward", yscale="symlog", title=f"{trajectory}: EABE against random critic selection")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=8)
+            fig.tight_layout()
+            written.append(folder / f"fig7_ablation_{trajectory}.png")
+            fig.savefig(written[-1], dpi=100)
+            plt.close(fig)
+        # Fig. 8: the best evaluation trajectory of each variant; and the evaluation curves
+        fig8, ax8 = plt.subplots(figsize=(7, 7))
+        fig_e, ax_e = plt.subplots(figsize=(8, 5))
+        drew_reference = False
+        for i, variant in enumerate(mine):
+            cfgs = [c for c in spec.runs() if c.trajectory == trajectory and c.variant == variant]
+            best = None
+            for cfg in cfgs:
+                path = cfg.folder(out) / "best_eval.npz"
+                if path.exists():
+                    data = np.load(path)
+                    if best is None or float(data["eval_reward"]) > float(best["eval_reward"]):
+                        best = dict(data)
+                episodes, rewards = read_eval(cfg.folder(out))
+                if len(episodes):
+                    ax_e.plot(episodes, rewards, color=f"C{i}", lw=0.8, alpha=0.8, label=variant if cfg is cfgs[0] else None)
+            if best is not None:
+                if not drew_reference:
+                    ax8.plot(best["reference"][:, 0], best["reference"][:, 1], "k--", lw=1.2, label="reference")
+                    drew_reference = True
+                ax8.plot(best["state"][:, 0], best["state"][:, 1], color=f"C{i}", lw=1.2,
+                         label=f"{variant} (eval reward {float(best['eval_reward']):.0f}, episode {int(best['episode'])})")  # fmt: skip
+        ax8.set(xlabel="x (m)", ylabel="y (m)", title=f"{trajectory}: best deterministic evaluation of each variant")
+        ax8.set_aspect("equal", adjustable="datalim")
+        ax8.legend(fontsize=7)
+        ax8.grid(alpha=0.3)
+        fig8.tight_layout()
+        written.append(folder / f"fig8_best_trajectories_{trajectory}.png")
+        fig8.savefig(written[-1], dpi=100)
+        ax_e.set(xlabel="episode", ylabel="deterministic evaluation reward", yscale="symlog",
+                 title=f"{trajectory}: deterministic policy from fixed starts (every seed)")  # fmt: skip
+        ax_e.grid(alpha=0.3)
+        ax_e.legend(fontsize=8)
+        fig_e.tight_layout()
+        written.append(folder / f"eval_curves_{trajectory}.png")
+        fig_e.savefig(written[-1], dpi=100)
+        plt.close(fig8)
+        plt.close(fig_e)
+    return written
+
+
+def report(spec: Spec, out: Path, figures_folder: Path | None = None) -> str:
+    text = f"# {spec.name}: {spec.episodes} episodes, seeds {spec.seeds}\n\n" + markdown_table(spec, out)
+    paths = figures(spec, out, figures_folder or (out / "figures"))
+    text += "\nFigures:\n\n" + "\n".join(f"- {p}" for p in paths) + "\n"
+    (out / "report.md").write_text(text)
+    return text

@@ -1,0 +1,210 @@
+"""Run an experiment spec: every run on Ray, each checkpointed and resumable.
+
+Each run writes into its folder ``OUT/<trajectory>/<variant>/seed_<k>/``:
+
+- ``episodes.csv``: episode, timesteps, total_reward, rms_error, wall_time (s since the run began,
+  summed over resumes), one row per finished training episode (with exploration noise);
+- ``eval.csv``: every ``eval_every`` episodes, the deterministic policy (no noise) from
+  ``eval_episodes`` fixed starts (RT1: the paper's fixed start first): mean total reward and RMS error;
+- ``checkpoint/``: model, replay buffer and ``state.json``, every ``checkpoint_every`` episodes;
+- ``best_eval.npz``: the best evaluation episode's path (for the trajectory figure);
+- ``tensorboard/``, ``model.zip`` and ``done.json`` at the end.
+
+A second ``run`` skips runs with ``done.json`` and resumes the others from their last checkpoint,
+dropping CSV rows written after it. (A resumed run continues from the checkpoint's model, optimizer,
+replay buffer and noise state; its random streams restart from a seed derived from the episode, so it
+is not bit-identical to an uninterrupted run.)
+"""
+
+from __future__ import annotations
+
+import copy
+import csv
+import json
+import math
+import os
+import time
+from dataclasses import asdict
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from sb3_mpqdpg.experiments.spec import RunConfig, Spec
+
+EPISODE_FIELDS = ["episode", "timesteps", "total_reward", "rms_error", "wall_time"]
+EVAL_FIELDS = ["episode", "timesteps", "eval_reward", "eval_rms_error"]
+PAPER_START = {"eta": [16.0, -1.0, math.pi / 3], "phi": [1.0, 0.1, 0.0]}
+
+
+def _algo_class(algo: str):
+    from stable_baselines3 import DDPG, TD3
+
+    from sb3_mpqdpg import MPQDPG
+    from sb3_mpqdpg.baselines import PaperDDPG
+
+    return {"mpqdpg": MPQDPG, "ddpg_paper": PaperDDPG, "ddpg": DDPG, "td3": TD3}[algo]
+
+
+def _write_json(path: Path, data: dict) -> None:
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text(json.dumps(data, indent=1))
+    os.replace(tmp, path)
+
+
+def _truncate_csv(path: Path, fields: list[str], last_episode: int) -> None:
+    """Keep the header and the rows up to ``last_episode`` (those covered by the checkpoint)."""
+    rows = []
+    if path.exists():
+        with open(path, newline="") as f:
+            rows = [r for r in csv.DictReader(f) if int(r["episode"]) <= last_episode]
+    with open(path, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=fields)
+        writer.writeheader()
+        writer.writerows(rows)
+
+
+def eval_starts(cfg: RunConfig) -> list[dict | int]:
+    """The fixed evaluation starts: RT1's paper start, then seeded random starts."""
+    starts: list[dict | int] = [PAPER_START] if cfg.trajectory == "RT1" else []
+    seed = 10_000
+    while len(starts) < cfg.eval_episodes:
+        starts.append(seed)
+        seed += 1
+    return starts
+
+
+def run_one(cfg: RunConfig, out: str | Path) -> dict[str, Any]:
+    """Train one run to ``cfg.episodes`` episodes, resuming from its checkpoint if there is one."""
+    import gymnasium as gym
+    import torch as th
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    import sb3_mpqdpg  # noqa: F401  (registers the envs)
+    from sb3_mpqdpg.common.denormals import flush_denormals
+    from sb3_mpqdpg.evaluation import run_episode
+    from sb3_mpqdpg.zoo import load_hyperparams
+
+    folder = cfg.folder(Path(out))
+    folder.mkdir(parents=True, exist_ok=True)
+    done_file = folder / "done.json"
+    if done_file.exists():
+        return json.loads(done_file.read_text())
+    th.set_num_threads(1)
+    ckpt = folder / "checkpoint"
+    state_file = ckpt / "state.json"
+    state = json.loads(state_file.read_text()) if state_file.exists() else {"episodes": 0, "wall_time": 0.0, "resumes": 0}
+    _truncate_csv(folder / "episodes.csv", EPISODE_FIELDS, state["episodes"])
+    _truncate_csv(folder / "eval.csv", EVAL_FIELDS, state["episodes"])
+    _write_json(folder / "config.json", asdict(cfg))
+
+    algo = _algo_class(cfg.algo)
+    env = gym.make(cfg.env_id, **cfg.env_kwargs)
+    steps_per_episode = env.unwrapped.episode_steps
+    resumed = state["episodes"] > 0
+    if resumed:
+        model = algo.load(ckpt / "model.zip", env=env, device="cpu", tensorboard_log=str(folder / "tensorboard"))
+        model.load_replay_buffer(ckpt / "replay_buffer.pkl")
+        model.get_env().seed(cfg.seed + 7919 * state["episodes"])
+        model._last_obs = None  # start a fresh episode
+        state["resumes"] += 1
+    else:
+        n_actions = int(np.prod(env.action_space.shape))
+        params = {**load_hyperparams(cfg.conf, cfg.env_id, n_actions), **copy.deepcopy(cfg.hyperparams)}
+        model = algo("MlpPolicy", env, seed=cfg.seed, device="cpu", tensorboard_log=str(folder / "tensorboard"), **params)
+    eval_env = gym.make(cfg.env_id, **cfg.env_kwargs)
+    starts = eval_starts(cfg)
+    best_file = folder / "best_eval.npz"
+
+    class Recorder(BaseCallback):
+        def _on_training_start(self) -> None:
+            self.started = time.perf_counter() - state["wall_time"]
+            self.errors: list[float] = []
+            self.best = float(np.load(best_file)["eval_reward"]) if best_file.exists() else -math.inf
+
+        def _on_step(self) -> bool:
+            info = self.locals["infos"][0]
+            if "tracking_error_norm" in info:
+                self.errors.append(info["tracking_error_norm"])
+            if not self.locals["dones"][0]:
+                return True
+            state["episodes"] += 1
+            episode = state["episodes"]
+            wall = time.perf_counter() - self.started
+            with open(folder / "episodes.csv", "a", newline="") as f:
+                csv.writer(f).writerow([episode, self.num_timesteps, info["episode"]["r"],
+                                        float(np.sqrt(np.mean(np.square(self.errors)))), round(wall, 2)])  # fmt: skip
+            self.errors = []
+            if episode % cfg.eval_every == 0 or episode == cfg.episodes:
+                self._evaluate(episode)
+            if episode % cfg.checkpoint_every == 0 and episode < cfg.episodes:
+                state["wall_time"] = wall
+                self.model.save(ckpt / "model.zip")
+                self.model.save_replay_buffer(ckpt / "replay_buffer.pkl")
+                _write_json(state_file, state)
+            return True
+
+        def _evaluate(self, episode: int) -> None:
+            records = [run_episode(self.model, eval_env, seed=s if isinstance(s, int) else 0,
+                                   options=None if isinstance(s, int) else s) for s in starts]  # fmt: skip
+            reward = float(np.mean([r.total_reward for r in records]))
+            with open(folder / "eval.csv", "a", newline="") as f:
+                csv.writer(f).writerow([episode, self.num_timesteps, reward, float(np.mean([r.rms_error for r in records]))])
+            self.logger.record("experiment/eval_reward", reward)
+            if reward > self.best:
+                self.best = reward
+                first = records[0]
+                np.savez(best_file, eval_reward=reward, episode=episode, state=first.state, reference=first.reference, t=first.t)
+
+    remaining = cfg.episodes * steps_per_episode - model.num_timesteps
+    with flush_denormals(True):
+        if remaining > 0:
+            model.learn(remaining, callback=Recorder(), reset_num_timesteps=not resumed, tb_log_name="run", log_interval=10)
+    model.save(folder / "model.zip")
+    with open(folder / "episodes.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    summary = {"run": asdict(cfg), "episodes": state["episodes"], "timesteps": model.num_timesteps,
+               "wall_time": float(rows[-1]["wall_time"]) if rows else 0.0, "resumes": state["resumes"]}  # fmt: skip
+    _write_json(done_file, summary)
+    return summary
+
+
+def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: int | None = None,
+             executor: str = "ray") -> list[dict[str, Any]]:  # fmt: skip
+    """Run every run of ``spec`` not finished yet: on Ray (local by default, ``address`` for a cluster)
+    or one after the other in this process (``executor="serial"``). A progress bar shows runs done and running."""
+    from tqdm import tqdm
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    runs = spec.runs()
+    todo = [r for r in runs if not (r.folder(out) / "done.json").exists()]
+    results = [json.loads((r.folder(out) / "done.json").read_text()) for r in runs if r not in todo]
+    bar = tqdm(total=len(runs), initial=len(results), unit="run", desc=f"{spec.name}")
+    if executor == "serial":
+        for cfg in todo:
+            bar.set_postfix(running=f"{cfg.trajectory}/{cfg.variant}/seed_{cfg.seed}")
+            results.append(run_one(cfg, out))
+            bar.update(1)
+        bar.close()
+        return results
+    if executor != "ray":
+        raise ValueError(f"executor must be 'ray' or 'serial', got {executor!r}")
+    import ray
+
+    if not ray.is_initialized():
+        if address:
+            ray.init(address=address, log_to_driver=False)
+        else:
+            ray.init(num_cpus=num_cpus or os.cpu_count(), include_dashboard=False, log_to_driver=False)
+    remote = ray.remote(num_cpus=1, max_retries=0)(run_one)
+    pending = {remote.remote(cfg, str(out.resolve())): cfg for cfg in todo}
+    while pending:
+        bar.set_postfix(running=len(pending))
+        ready, _ = ray.wait(list(pending), num_returns=1, timeout=5.0)
+        for ref in ready:
+            pending.pop(ref)
+            results.append(ray.get(ref))
+            bar.update(1)
+    bar.close()
+    return results

@@ -1,0 +1,126 @@
+"""Experiment specs: which variants, trajectories, seeds and episodes to run.
+
+A spec is a YAML file::
+
+    name: publish
+    episodes: 400              # per run; the paper: 1500
+    seeds: [0, 1, 2]
+    trajectories: [RT1, RT2]
+    baseline: ddpg             # the variant IR_n is measured against
+    checkpoint_every: 10       # episodes between checkpoints (model + replay buffer)
+    eval_every: 10             # episodes between deterministic evaluations
+    eval_episodes: 3           # fixed starts per evaluation
+    env_kwargs: {}             # passed to gym.make (e.g. episode_steps for quick tests)
+    variants:
+      ddpg:      {algo: ddpg_paper, conf: zoo_configs/ddpg_paper.yml}
+      mpqdpg-n2: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {n_actors: 2, n_critics: 2}}
+      mpqdpg-n2-random:
+        {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {critic_selection: random}, trajectories: [RT1]}
+
+Hyper-parameters come from the zoo config named by ``conf`` (relative paths are taken from the
+repository root, then from the spec's folder); ``hyperparams`` holds only what makes the variant
+(n, the critic selection rule), nothing copied.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+REPO_ROOT = Path(__file__).resolve().parents[2]
+ALGOS = ("mpqdpg", "ddpg_paper", "ddpg", "td3")
+TRAJECTORIES = ("RT1", "RT2")
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """One training run: a variant on a trajectory with a seed."""
+
+    spec_name: str
+    variant: str
+    algo: str
+    conf: str
+    hyperparams: dict[str, Any]
+    trajectory: str
+    seed: int
+    episodes: int
+    checkpoint_every: int
+    eval_every: int
+    eval_episodes: int
+    env_kwargs: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def env_id(self) -> str:
+        return f"RemusTracking-{self.trajectory}-v0"
+
+    def folder(self, out: Path) -> Path:
+        return Path(out) / self.trajectory / self.variant / f"seed_{self.seed}"
+
+
+@dataclass
+class Spec:
+    name: str
+    episodes: int
+    seeds: list[int]
+    trajectories: list[str]
+    variants: dict[str, dict[str, Any]]
+    baseline: str | None = None
+    checkpoint_every: int = 10
+    eval_every: int = 10
+    eval_episodes: int = 3
+    env_kwargs: dict[str, Any] = field(default_factory=dict)
+    path: Path | None = None
+
+    def runs(self) -> list[RunConfig]:
+        out = []
+        for variant, v in self.variants.items():
+            for trajectory in v.get("trajectories", self.trajectories):
+                for seed in v.get("seeds", self.seeds):
+                    out.append(RunConfig(self.name, variant, v["algo"], self._conf(v["conf"]), dict(v.get("hyperparams", {})),
+                                         trajectory, int(seed), self.episodes, self.checkpoint_every, self.eval_every,
+                                         self.eval_episodes, dict(self.env_kwargs)))  # fmt: skip
+        return out
+
+    def _conf(self, conf: str) -> str:
+        for base in (REPO_ROOT, self.path.parent if self.path else REPO_ROOT):
+            if (base / conf).exists():
+                return str((base / conf).resolve())
+        if Path(conf).exists():
+            return str(Path(conf).resolve())
+        raise ValueError(f"spec {self.name!r}: no zoo config {conf!r}")
+
+
+def load_spec(path: str | Path) -> Spec:
+    path = Path(path)
+    if not path.exists():
+        raise ValueError(f"no spec file {path}")
+    raw = yaml.safe_load(path.read_text()) or {}
+    required = {"name", "episodes", "seeds", "trajectories", "variants"}
+    missing = required - set(raw)
+    if missing:
+        raise ValueError(f"spec {path}: missing {sorted(missing)}")
+    unknown = set(raw) - required - {"baseline", "checkpoint_every", "eval_every", "eval_episodes", "env_kwargs"}
+    if unknown:
+        raise ValueError(f"spec {path}: unknown keys {sorted(unknown)}")
+    spec = Spec(path=path, **raw)
+    for key in ("episodes", "checkpoint_every", "eval_every", "eval_episodes"):
+        if not (isinstance(getattr(spec, key), int) and getattr(spec, key) >= 1):
+            raise ValueError(f"spec {path}: {key} must be an integer >= 1")
+    for t in spec.trajectories:
+        if t not in TRAJECTORIES:
+            raise ValueError(f"spec {path}: trajectory {t!r} is not one of {TRAJECTORIES}")
+    for name, v in spec.variants.items():
+        if v.get("algo") not in ALGOS:
+            raise ValueError(f"spec {path}: variant {name!r} needs algo in {ALGOS}, got {v.get('algo')!r}")
+        if "conf" not in v:
+            raise ValueError(f"spec {path}: variant {name!r} needs a zoo config ('conf')")
+        unknown = set(v) - {"algo", "conf", "hyperparams", "trajectories", "seeds"}
+        if unknown:
+            raise ValueError(f"spec {path}: variant {name!r} has unknown keys {sorted(unknown)}")
+        spec._conf(v["conf"])
+    if spec.baseline is not None and spec.baseline not in spec.variants:
+        raise ValueError(f"spec {path}: baseline {spec.baseline!r} is not a variant")
+    return spec

@@ -1,0 +1,172 @@
+"""The experiment runner (Ray, checkpoints, resume) and the report's statistics."""
+
+import csv
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from sb3_mpqdpg.experiments import load_spec, markdown_table, report, run_spec, table_rows
+from sb3_mpqdpg.experiments.report import PAPER_TABLE_I
+
+REPO = Path(__file__).resolve().parents[1]
+SMALL = "{policy_kwargs: {net_arch: [8, 8]}, learning_starts: 30}"
+
+
+def write_spec(tmp_path, name="tiny", episodes=3, seeds="[0, 1]", extra_variant=True, checkpoint_every=1, steps=50):
+    text = f"""name: {name}
+episodes: {episodes}
+seeds: {seeds}
+trajectories: [RT1]
+baseline: ddpg
+checkpoint_every: {checkpoint_every}
+eval_every: 2
+eval_episodes: 1
+env_kwargs: {{episode_steps: {steps}}}
+variants:
+  ddpg: {{algo: ddpg_paper, conf: zoo_configs/ddpg_paper.yml, hyperparams: {SMALL}}}
+"""
+    if extra_variant:
+        text += f"  mpqdpg-n2: {{algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {{n_actors: 2, n_critics: 2, policy_kwargs: {{net_arch: [8, 8]}}, learning_starts: 30}}}}\n"
+    path = tmp_path / f"{name}.yml"
+    path.write_text(text)
+    return path
+
+
+def read_rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_tiny_spec_runs_through_ray(tmp_path):
+    import ray
+
+    spec = load_spec(write_spec(tmp_path))
+    out = tmp_path / "out"
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    try:
+        results = run_spec(spec, out)
+    finally:
+        ray.shutdown()
+    assert len(results) == 4 and all(r["episodes"] == 3 for r in results)
+    for cfg in spec.runs():
+        folder = cfg.folder(out)
+        rows = read_rows(folder / "episodes.csv")
+        assert [int(r["episode"]) for r in rows] == [1, 2, 3]
+        assert [int(r["timesteps"]) for r in rows] == [50, 100, 150]
+        assert [int(r["episode"]) for r in read_rows(folder / "eval.csv")] == [2, 3]
+        assert (folder / "model.zip").exists() and list((folder / "tensorboard").rglob("events.out.tfevents.*"))
+    text = report(spec, out)
+    assert "| ddpg | 2 | 3 |" in text and "| mpqdpg-n2 | 2 | 3 |" in text and "Missing" not in text
+    assert (out / "figures" / "fig6_performance_RT1.png").exists()
+    # a second run skips the finished runs
+    assert len(run_spec(spec, out, executor="serial")) == 4
+
+
+def test_report_statistics_match_a_hand_computation(tmp_path):
+    spec = load_spec(write_spec(tmp_path, name="fixed", episodes=6))
+    out = tmp_path / "out"
+    rewards = {
+        ("ddpg", 0): [-900, -800, -700, -600, -500, -400],
+        ("ddpg", 1): [-1100, -1000, -900, -800, -700, -600],
+        ("mpqdpg-n2", 0): [-500, -400, -300, -200, -100, -150],
+        ("mpqdpg-n2", 1): [-700, -600, -500, -400, -300, -250],
+    }
+    for cfg in spec.runs():
+        folder = cfg.folder(out)
+        folder.mkdir(parents=True)
+        with open(folder / "episodes.csv", "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["episode", "timesteps", "total_reward", "rms_error", "wall_time"])
+            for i, r in enumerate(rewards[(cfg.variant, cfg.seed)]):
+                w.writerow([i + 1, 50 * (i + 1), r, 1.0, i])
+        (folder / "done.json").write_text("{}")
+    rows, missing = table_rows(spec, out)
+    assert missing == []
+    # by hand: R = seed mean; window = episodes 3..6 (the last two-thirds of 6)
+    R_ddpg = np.array([-1000, -900, -800, -700, -600, -500])
+    R_mpq = np.array([-600, -500, -400, -300, -200, -200])
+    ddpg, mpq = rows[("RT1", "ddpg")], rows[("RT1", "mpqdpg-n2")]
+    np.testing.assert_array_equal(ddpg.R, R_ddpg)
+    assert ddpg.R_best == -500 and mpq.R_best == -200
+    assert ddpg.R_av == pytest.approx(np.mean([-800, -700, -600, -500])) == pytest.approx(-650)
+    assert mpq.R_av == pytest.approx(-275)
+    assert mpq.std == pytest.approx(np.std([-400, -300, -200, -200]))
+    table = markdown_table(spec, out)
+    ir = 1 - (-275) / (-650)
+    assert f"| mpqdpg-n2 | 2 | 6 | -200.0 | -275.0 | {np.std([-400, -300, -200, -200]):.1f} | {ir:.2f} |" in table
+    assert f"{PAPER_TABLE_I['RT1'][2][1]:.2f}" in table  # the paper's R_av for n = 2 beside ours
+
+
+def test_partial_results_are_reported_as_missing(tmp_path):
+    spec = load_spec(write_spec(tmp_path, name="partial", episodes=6, extra_variant=False))
+    cfg = spec.runs()[0]
+    folder = cfg.folder(tmp_path / "out")
+    folder.mkdir(parents=True)
+    (folder / "episodes.csv").write_text("episode,timesteps,total_reward,rms_error,wall_time\n1,50,-10,1,0\n2,100,-9,1,1\n")
+    table = markdown_table(spec, tmp_path / "out")
+    assert "RT1/ddpg/seed_0: 2 of 6 episodes" in table and "RT1/ddpg/seed_1: 0 of 6 episodes" in table
+
+
+def test_a_killed_run_resumes_from_its_checkpoint(tmp_path):
+    spec_path = write_spec(tmp_path, name="killme", episodes=8, seeds="[0]", extra_variant=False, checkpoint_every=2, steps=60)
+    out = tmp_path / "out"
+    spec = load_spec(spec_path)
+    (cfg,) = spec.runs()
+    folder = cfg.folder(out)
+    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    proc = subprocess.Popen([sys.executable, "-m", "sb3_mpqdpg.experiments", "run", str(spec_path), "--out", str(out),
+                             "--executor", "serial"], cwd=REPO, env=env, start_new_session=True,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)  # fmt: skip
+    state_file = folder / "checkpoint" / "state.json"
+    deadline = time.time() + 240
+    while time.time() < deadline:
+        if state_file.exists() and json.loads(state_file.read_text())["episodes"] >= 4:
+            break
+        time.sleep(0.2)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert not (folder / "done.json").exists()
+    checkpointed = json.loads(state_file.read_text())["episodes"]
+    assert 4 <= checkpointed < 8
+    before = read_rows(folder / "episodes.csv")[:checkpointed]
+
+    (result,) = run_spec(spec, out, executor="serial")
+    rows = read_rows(folder / "episodes.csv")
+    assert [int(r["episode"]) for r in rows] == list(range(1, 9))  # no episode lost, none twice
+    assert rows[:checkpointed] == before  # the episodes already written are kept as they were
+    assert [int(r["timesteps"]) for r in rows] == [60 * i for i in range(1, 9)]  # continued, not restarted
+    assert result["resumes"] == 1 and result["episodes"] == 8
+    assert float(rows[-1]["wall_time"]) >= float(before[-1]["wall_time"])
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("name: x\nepisodes: 1\nseeds: [0]\ntrajectories: [RT3]\nvariants: {}\n", "RT3"),
+        ("name: x\nepisodes: 0\nseeds: [0]\ntrajectories: [RT1]\nvariants: {}\n", "episodes"),
+        ("name: x\nepisodes: 1\nseeds: [0]\ntrajectories: [RT1]\nvariants: {a: {algo: sac, conf: zoo_configs/td3.yml}}\n", "algo"),
+        ("name: x\nepisodes: 1\nseeds: [0]\ntrajectories: [RT1]\nvariants: {a: {algo: td3, conf: nope.yml}}\n", "nope.yml"),
+        ("name: x\nepisodes: 1\nseeds: [0]\ntrajectories: [RT1]\n", "missing"),
+        ("name: x\nepisodes: 1\nseeds: [0]\ntrajectories: [RT1]\nbaseline: b\nvariants: {a: {algo: td3, conf: zoo_configs/td3.yml}}\n", "baseline"),
+    ],
+)
+def test_bad_specs(tmp_path, text, message):
+    path = tmp_path / "bad.yml"
+    path.write_text(text)
+    with pytest.raises(ValueError, match=message):
+        load_spec(path)
+
+
+def test_published_specs_load():
+    for name in ("paper.yml", "publish.yml", "pilot.yml"):
+        spec = load_spec(REPO / "experiments" / name)
+        assert spec.runs()
+    paper = load_spec(REPO / "experiments" / "paper.yml")
+    assert paper.episodes == 1500 and len(paper.seeds) == 5 and set(paper.trajectories) == {"RT1", "RT2"}
