@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import gymnasium as gym
 
-from sb3_mpqdpg.controllers.base import TrackingController
-from sb3_mpqdpg.controllers.los_pid import LOSPID, steady_turn_radius
+from sb3_mpqdpg.controllers.base import TrackingController, steady_turn_radius
+from sb3_mpqdpg.controllers.los_pid import LOSPID
 from sb3_mpqdpg.controllers.nmpc import NMPC
 from sb3_mpqdpg.controllers.pidnn import PIDNN
 from sb3_mpqdpg.controllers.rbfnn import RBFNN

@@ -17,15 +17,30 @@ internal state (integrators, adaptive weights).
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
+from envs.remus import MAX_RUDDER, RemusCoefficients, integrate
 from envs.remus_tracking import RemusTrackingEnv
 
 #: Finite-difference step of the reference derivatives (s).
 DIFF_STEP = 1e-3
+
+
+@lru_cache(maxsize=16)
+def steady_turn_radius(coeffs: RemusCoefficients = RemusCoefficients(), rudder: float = MAX_RUDDER) -> float:
+    """Steady turning radius (m) at a constant rudder angle, by simulation (9 N, 100 s).
+
+    All forces of the model scale with u^2, so the radius is the same at every forward speed
+    (6.05 m at the paper's 13.6 deg).
+    """
+    s = (0.0, 0.0, 0.0, 1.5, 0.0, 0.0)
+    for _ in range(1000):
+        s = integrate(s, (9.0, rudder), 0.1, coeffs)
+    return math.hypot(s[3], s[4]) / abs(s[5])
 
 
 def wrap_angle(angle: float) -> float:
@@ -45,6 +60,12 @@ class TrackingController:
         self.low = env.action_space.low.astype(np.float64)
         self.high = env.action_space.high.astype(np.float64)
         self._last_time: float | None = None
+        # vehicle constants the feed-forward laws use
+        coeffs = env.coefficients
+        self.delta_max = float(self.high[1])
+        self.rudder_ff = steady_turn_radius(coeffs, self.delta_max) * self.delta_max  # R delta_max (m rad)
+        self.drag = -coeffs.Xuu  # thrust = drag u|u| holds speed u
+        self.m1 = coeffs.m - coeffs.Xud  # surge inertia with added mass
 
     # -- SB3's interface --------------------------------------------------------------------
     def predict(self, observation: np.ndarray, state: Any = None, episode_start: Any = None, deterministic: bool = True):

@@ -3,26 +3,11 @@
 from __future__ import annotations
 
 import math
-from functools import lru_cache
 
 import gymnasium as gym
 import numpy as np
 
-from envs.remus import MAX_RUDDER, RemusCoefficients, integrate
 from sb3_mpqdpg.controllers.base import TrackingController, wrap_angle
-
-
-@lru_cache(maxsize=16)
-def steady_turn_radius(coeffs: RemusCoefficients = RemusCoefficients(), rudder: float = MAX_RUDDER) -> float:
-    """Steady turning radius (m) at a constant rudder angle, by simulation (9 N, 100 s).
-
-    All forces of the model scale with u^2, so the radius is the same at every forward speed
-    (6.05 m at the paper's 13.6 deg).
-    """
-    s = (0.0, 0.0, 0.0, 1.5, 0.0, 0.0)
-    for _ in range(1000):
-        s = integrate(s, (9.0, rudder), 0.1, coeffs)
-    return math.hypot(s[3], s[4]) / abs(s[5])
 
 
 class LOSPID(TrackingController):
@@ -59,11 +44,6 @@ class LOSPID(TrackingController):
             raise ValueError(f"u_min must be < u_max, got {u_min!r} >= {u_max!r}")
         self.k_pos, self.v_corr_max, self.k_psi, self.k_r = k_pos, v_corr_max, k_psi, k_r
         self.k_u, self.u_min, self.u_max = k_u, u_min, u_max
-        coeffs = self.env.coefficients
-        self.delta_max = float(self.high[1])
-        self.rudder_ff = steady_turn_radius(coeffs, self.delta_max) * self.delta_max  # R delta_max (m rad)
-        self.drag = -coeffs.Xuu
-        self.m1 = coeffs.m - coeffs.Xud
 
     def control(self, t: float, state: np.ndarray) -> np.ndarray:
         x, y, psi, u, v, r = state

@@ -12,6 +12,7 @@ import numpy as np
 
 from envs.remus import _integrate
 from sb3_mpqdpg.controllers.base import TrackingController
+from sb3_mpqdpg.controllers.los_pid import LOSPID
 
 
 class NMPC(TrackingController):
@@ -20,17 +21,23 @@ class NMPC(TrackingController):
     At every step it solves, by multiple shooting with the env's own integrator (same method and
     substeps, as CasADi expressions through :func:`envs.remus._integrate`),
 
-        min sum_{i=0}^{N-1} (e_i' e_i + tau_i' H tau_i) + e_N' e_N
+        min sum_{i=0}^{N-1} (e_i' e_i + tau_i' H tau_i) + w_N e_N' e_N
         s.t.  x_{i+1} = F(x_i, tau_i),  low <= tau_i <= high,
 
     with ``e_i`` the position error against the known future reference ``d(t + i Ts)``: the paper's
-    stage cost (eq. 14) and input bounds. Applies ``tau_0``; the next solve is warm-started with the
-    shifted solution. ``horizon=20`` (2 s at Ts = 0.1 s) is ours.
+    stage cost (eq. 14) and input bounds. Applies ``tau_0``. IPOPT starts from the better (by that
+    cost) of two guesses: the previous solution shifted by one step, and a rollout of the LOS-PID
+    controller over the horizon. Without the second, a short horizon falls into local minima on RT2's
+    sharp peaks. ``horizon=40`` (4 s at Ts = 0.1 s) and the terminal weight ``w_N = 10`` (a
+    cost-to-go for the error left at the horizon) are ours: with a 2-s horizon and ``w_N = 1`` the
+    solver often prefers stopping the vehicle (the rudder loses authority at u = 0) to the
+    short-term cost of accelerating, and the reference runs away (RT2, 20 random starts: mean
+    -16 767 against LOS-PID's -669; measured). About 30 ms per step here.
     """
 
     name = "nmpc"
 
-    def __init__(self, env: gym.Env, horizon: int = 20, max_iter: int = 200):
+    def __init__(self, env: gym.Env, horizon: int = 40, terminal_weight: float = 10.0, max_iter: int = 200):
         super().__init__(env)
         try:
             import casadi as ca
@@ -38,7 +45,9 @@ class NMPC(TrackingController):
             raise ImportError("NMPC needs CasADi: pip install casadi (or the 'control' extra)") from exc
         if not (isinstance(horizon, int) and horizon >= 1):
             raise ValueError(f"horizon must be an integer >= 1, got {horizon!r}")
-        self.horizon = horizon
+        if not (np.isfinite(terminal_weight) and terminal_weight >= 0):
+            raise ValueError(f"terminal_weight must be >= 0, got {terminal_weight!r}")
+        self.horizon, self.terminal_weight = horizon, float(terminal_weight)
         e = self.env
         opti = ca.Opti()
         X = opti.variable(6, horizon + 1)
@@ -56,25 +65,47 @@ class NMPC(TrackingController):
             err = X[0:2, i] - ref[:, i]
             cost += ca.dot(err, err) + ca.mtimes([U[:, i].T, H, U[:, i]])
         err = X[0:2, horizon] - ref[:, horizon]
-        opti.minimize(cost + ca.dot(err, err))
+        opti.minimize(cost + self.terminal_weight * ca.dot(err, err))
         opti.subject_to(opti.bounded(self.low[0], U[0, :], self.high[0]))
         opti.subject_to(opti.bounded(self.low[1], U[1, :], self.high[1]))
         opti.solver("ipopt", {"print_time": False, "expand": True}, {"print_level": 0, "max_iter": max_iter, "sb": "yes"})
         self._opti, self._X, self._U, self._x0, self._ref = opti, X, U, x0, ref
+        self._guide = LOSPID(env)
         self.failures = 0
 
     def reset(self) -> None:
         self._guess: tuple[np.ndarray, np.ndarray] | None = None
 
+    def _rollout(self, state: np.ndarray, us: np.ndarray | None, t: float, ref: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
+        """Simulate the horizon with inputs ``us`` (or the LOS-PID law if None): cost, states, inputs."""
+        e, N = self.env, self.horizon
+        k = e.coefficients._scalar_constants
+        xs = np.empty((6, N + 1))
+        xs[:, 0] = state
+        out = np.empty((2, N))
+        cost = 0.0
+        for i in range(N):
+            u = us[:, i] if us is not None else self._guide.control(t + i * e.Ts, xs[:, i])
+            u = np.clip(u, self.low, self.high)
+            out[:, i] = u
+            err = xs[:2, i] - ref[:, i]
+            cost += float(err @ err + u @ e.H @ u)
+            xs[:, i + 1] = _integrate(*xs[:, i], u[0], u[1], e.Ts, k, e.integrator, e.substeps)
+        err = xs[:2, N] - ref[:, N]
+        cost += self.terminal_weight * float(err @ err)
+        if not np.all(np.isfinite(xs)):
+            cost = np.inf
+        return cost, xs, out
+
     def control(self, t: float, state: np.ndarray) -> np.ndarray:
         opti, N, Ts = self._opti, self.horizon, self.env.Ts
+        ref = np.stack([self.env.reference_position(t + i * Ts) for i in range(N + 1)], axis=1)
         opti.set_value(self._x0, state)
-        opti.set_value(self._ref, np.stack([self.env.reference_position(t + i * Ts) for i in range(N + 1)], axis=1))
-        if self._guess is None:
-            xs = np.repeat(np.asarray(state)[:, None], N + 1, axis=1)
-            us = np.zeros((2, N))
-        else:
-            xs, us = self._guess
+        opti.set_value(self._ref, ref)
+        guesses = [self._rollout(state, None, t, ref)]
+        if self._guess is not None:
+            guesses.append(self._rollout(state, self._guess[1], t, ref))
+        _, xs, us = min(guesses, key=lambda g: g[0])
         opti.set_initial(self._X, xs)
         opti.set_initial(self._U, us)
         try:

@@ -6,7 +6,6 @@ import gymnasium as gym
 import numpy as np
 
 from sb3_mpqdpg.controllers.base import TrackingController, wrap_angle
-from sb3_mpqdpg.controllers.los_pid import steady_turn_radius
 
 #: Appendix B: learning rates of the two groups of weights (input-hidden, hidden-output).
 LR_INPUT_HIDDEN = 0.005
@@ -74,10 +73,6 @@ class PIDNN(TrackingController):
                  u_min: float = 0.3, u_max: float = 3.0):  # fmt: skip
         super().__init__(env)
         self.k_pos, self.v_corr_max, self.u_min, self.u_max = k_pos, v_corr_max, u_min, u_max
-        coeffs = self.env.coefficients
-        self.delta_max = float(self.high[1])
-        self.rudder_ff = steady_turn_radius(coeffs, self.delta_max) * self.delta_max
-        self.drag, self.m1 = -coeffs.Xuu, coeffs.m - coeffs.Xud
         if weights is None:
             weights = pso_initial_weights(self.env.spawn(episode_steps=max(1, round(20.0 / self.env.Ts)), render_mode=None))
         weights = np.asarray(weights, dtype=np.float64)

@@ -8,7 +8,6 @@ import gymnasium as gym
 import numpy as np
 
 from sb3_mpqdpg.controllers.base import TrackingController, wrap_angle
-from sb3_mpqdpg.controllers.los_pid import steady_turn_radius
 
 
 class RBFNetwork:
@@ -55,10 +54,6 @@ class RBFNN(TrackingController):
                 raise ValueError(f"{name} must be >= 0, got {value!r}")
         self.lam, self.k_s, self.gamma, self.k_u, self.gamma_u, self.sigma = lam, k_s, gamma, k_u, gamma_u, sigma
         self.k_pos, self.v_corr_max, self.u_min, self.u_max = k_pos, v_corr_max, u_min, u_max
-        coeffs = self.env.coefficients
-        self.delta_max = float(self.high[1])
-        self.rudder_ff = steady_turn_radius(coeffs, self.delta_max) * self.delta_max
-        self.drag, self.m1 = -coeffs.Xuu, coeffs.m - coeffs.Xud
         self.heading_net = RBFNetwork([[-1.0, -0.5, 0.0, 0.5, 1.0], [-1.0, -0.5, 0.0, 0.5, 1.0], [0.5, 1.5, 2.5]],
                                       scale=np.array([0.5, 0.5, 1.0]))  # fmt: skip
         self.surge_net = RBFNetwork([[0.0, 0.75, 1.5, 2.25, 3.0], [-1.0, -0.5, 0.0, 0.5, 1.0]], scale=np.array([0.75, 0.5]))
