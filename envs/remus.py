@@ -2,7 +2,7 @@
 
 State: ``eta = [x, y, psi]`` (earth frame, m, m, rad) and ``phi = [u, v, r]`` (body frame: surge m/s,
 sway m/s, yaw rate rad/s). Input: ``tau = [xi, delta]``, the propeller thrust in newtons and the
-rudder angle in **radians**, both saturated by :func:`saturate` (the paper's ``sat``, eq. 3).
+rudder angle in **radians**, both saturated by :func:`saturate` (the paper's ``sat``, eq. 4).
 
 .. math::
 
@@ -105,7 +105,7 @@ class RemusCoefficients:
 
 
 def saturate(tau: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
-    """The paper's sat() (eq. 3), element-wise: ``low <= sat(tau) <= high``."""
+    """The paper's sat() (eq. 4), element-wise: ``low <= sat(tau) <= high``."""
     return np.minimum(np.maximum(tau, low), high)
 
 
@@ -162,7 +162,7 @@ def _rhs(psi, u, v, r, thrust, rudder, k, cos=math.cos, sin=math.sin):
     uu = u * u
     av = abs(v)
     ar = abs(r)
-    # F = G tau - C phi - D phi (eq. 10), row by row
+    # F = G tau - C phi - D phi (eq. 9), row by row
     f1 = thrust - c1 * r + (Xu + Xuu * abs(u)) * u
     f2 = Yuud * uu * rudder - c2 * r + (Yv + Yuv * u + Yvv * av) * v + (Yr + Yur * u + Yrr * ar) * r
     f3 = Nuud * uu * rudder + c1 * u + c2 * v + (Nv + Nuv * u + Nvv * av) * v + (Nr + Nur * u + Nrr * ar) * r
@@ -176,7 +176,7 @@ def state_derivative(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Continuous-time dynamics, eq. (1)-(2): returns ``(eta_dot, phi_dot)``.
 
-    ``tau`` is used as given (already saturated): call :func:`saturate` first to apply eq. (3).
+    ``tau`` is used as given (already saturated): call :func:`saturate` first to apply eq. (4).
     """
     d = _rhs(float(eta[2]), float(phi[0]), float(phi[1]), float(phi[2]), float(tau[0]), float(tau[1]),
              coeffs._scalar_constants)  # fmt: skip
@@ -193,7 +193,7 @@ def integrate(
 ) -> tuple[float, ...]:
     """Advance ``state = (x, y, psi, u, v, r)`` over one control period ``dt`` with ``tau`` held.
 
-    - ``method="euler", substeps=1`` is the paper's discretisation, eq. (9)-(10), exactly.
+    - ``method="euler", substeps=1`` is the paper's discretisation, eq. (8)-(9), exactly.
       It is unstable at dt = 0.1 s under high thrust with full rudder (the fastest eigenvalue is
       about -30 1/s there, so ``|1 + dt * lambda| > 1``).
     - ``method="rk4", substeps=2`` (our default, see ``docs/environment.md``) is the classical

@@ -35,12 +35,12 @@ def _wrap_angle(angle: float) -> float:
 class RemusTrackingEnv(gym.Env):
     """Track a reference trajectory with the underactuated REMUS AUV (Sections II, III and V).
 
-    - **Observation** (eq. 12): ``s_k = [x, y, psi, u, v, r, x_d(t_k), y_d(t_k), x_d(t_k+1), y_d(t_k+1)]``,
+    - **Observation** (eq. 11): ``s_k = [x, y, psi, u, v, r, x_d(t_k), y_d(t_k), x_d(t_k+1), y_d(t_k+1)]``,
       each mapped linearly from its bounds (:attr:`obs_low`, :attr:`obs_high`) to [-1, 1] and clipped.
       psi is wrapped to [-pi, pi].
     - **Action**: ``[thrust (N), rudder (rad)]`` in physical units, Box ``[-86, -0.2374] .. [86, 0.2374]``
-      by default; out-of-range values are saturated (eq. 3), non-finite ones raise ``ValueError``.
-    - **Reward** (eq. 14): ``r_{k+1} = -(e_k' e_k + tau_k' H tau_k)`` with ``e_k`` the position error
+      by default; out-of-range values are saturated (eq. 4), non-finite ones raise ``ValueError``.
+    - **Reward** (eq. 15): ``r_{k+1} = -(e_k' e_k + tau_k' H tau_k)`` with ``e_k`` the position error
       of the state the action was taken in and ``tau_k`` the saturated input.
     - **Episode**: ``episode_steps`` control periods of ``Ts`` (1000 x 0.1 s, the paper's 100 s),
       then ``truncated=True``. ``terminated=True`` only when the state leaves the physical envelope
@@ -54,7 +54,7 @@ class RemusTrackingEnv(gym.Env):
     :param trajectory: ``"RT1"``, ``"RT2"`` or a callable ``d(t) -> [x_d, y_d]``.
     :param Ts: control period in seconds (the paper: 0.1).
     :param episode_steps: control periods per episode (the paper: 1000).
-    :param H: control weight of eq. (14): a scalar ``h`` (``H = h I``) or a symmetric positive
+    :param H: control weight of eq. (15): a scalar ``h`` (``H = h I``) or a symmetric positive
         semi-definite 2x2 matrix (the paper: 0.001).
     :param thrust_bounds: ``(low, high)`` saturation of the thrust in N; the paper's (-86, 86)
         by default, ``(0.0, 86.0)`` for a forward-only propeller.
@@ -66,7 +66,7 @@ class RemusTrackingEnv(gym.Env):
         defaults per trajectory (custom: the reference's range plus 20 m on every side).
     :param integrator: ``"rk4"`` (default) or ``"euler"``; see :func:`envs.remus.integrate`.
     :param substeps: integration substeps per control period (default 2; ``integrator="euler"``
-        with ``substeps=1`` is the paper's eq. 9-10).
+        with ``substeps=1`` is the paper's eq. 8-9).
     :param coefficients: the vehicle's :class:`~envs.remus.RemusCoefficients` (the paper's by default).
     :param render_mode: ``"rgb_array"`` or ``"human"``.
     """
@@ -225,7 +225,7 @@ class RemusTrackingEnv(gym.Env):
         return np.asarray(self.reference(t), dtype=np.float64)
 
     def normalize_observation(self, raw: np.ndarray) -> np.ndarray:
-        """Map a raw state vector (eq. 12 layout) to the [-1, 1] observation, clipping outside the bounds."""
+        """Map a raw state vector (eq. 11 layout) to the [-1, 1] observation, clipping outside the bounds."""
         obs = np.array(raw, dtype=np.float64)
         obs -= self._obs_center
         obs /= self._obs_half
@@ -281,7 +281,7 @@ class RemusTrackingEnv(gym.Env):
         thrust, rudder = float(action[0]), float(action[1])
         if not (math.isfinite(thrust) and math.isfinite(rudder)):
             raise ValueError(f"action must be finite, got {action}")
-        # sat(), eq. (3)
+        # sat(), eq. (4)
         thrust = min(max(thrust, self._thrust_low), self._thrust_high)
         rudder = min(max(rudder, -self._rudder_max), self._rudder_max)
         k = self._k
@@ -289,7 +289,7 @@ class RemusTrackingEnv(gym.Env):
         xd, yd = self._ref_list[k]
         ex, ey = x - xd, y - yd
         h11, h12, h22 = self._h
-        reward = -(ex * ex + ey * ey + h11 * thrust * thrust + 2.0 * h12 * thrust * rudder + h22 * rudder * rudder)  # eq. (14)
+        reward = -(ex * ex + ey * ey + h11 * thrust * thrust + 2.0 * h12 * thrust * rudder + h22 * rudder * rudder)  # eq. (15)
 
         new = _integrate(x, y, psi, u, v, r, thrust, rudder, self.Ts, self._k_model, self.integrator, self.substeps)
         self._k = k + 1

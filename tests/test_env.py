@@ -35,7 +35,7 @@ def test_registered_ids_and_spaces():
 
 
 @pytest.mark.parametrize("trajectory", ["RT1", "RT2"])
-def test_random_episode_reward_is_eq_14_and_observations_stay_in_bounds(trajectory):
+def test_random_episode_reward_is_eq_15_and_observations_stay_in_bounds(trajectory):
     env = RemusTrackingEnv(trajectory)
     obs, info = env.reset(seed=3)
     assert np.all(np.abs(obs) <= 1.0)
@@ -59,7 +59,7 @@ def test_random_episode_reward_is_eq_14_and_observations_stay_in_bounds(trajecto
     assert info["t"] == pytest.approx(100.0)
 
 
-def test_observation_is_eq_12_normalised():
+def test_observation_is_eq_11_normalised():
     env = RemusTrackingEnv("RT1")
     obs, info = env.reset(seed=0)
     raw = np.concatenate([info["state"], envs.rt1(0.0), envs.rt1(0.1)])

@@ -238,6 +238,7 @@ def test_save_load_round_trip_and_continue(tmp_path):
     for a, b in zip(model.policy.critic_optimizers, loaded.policy.critic_optimizers):
         sa, sb = a.state_dict()["state"], b.state_dict()["state"]
         assert all(th.equal(sa[k]["exp_avg"], sb[k]["exp_avg"]) for k in sa)
+    loaded.set_env(make_vec_env("Pendulum-v1", n_envs=1, seed=1))
     loaded.load_replay_buffer(tmp_path / "buffer")
     assert loaded.replay_buffer.size() == model.replay_buffer.size()
     loaded.learn(60, reset_num_timesteps=False)

@@ -24,7 +24,7 @@ P = RemusCoefficients()
 
 
 def appendix_a_step(eta, phi, tau, Ts):
-    """Eq. (9)-(10), written out here from the paper's Appendix A numbers, independently of envs.remus."""
+    """Eq. (8)-(9), written out here from the paper's Appendix A numbers, independently of envs.remus."""
     m, Izz = 30.48, 3.45
     Xuu, Xud = -1.62, -0.93
     Yvv, Yrr, Yuv, Yvd, Yrd, Yur, Yuud = -1310.0, 0.632, -28.6, -35.5, 1.93, 6.15, 9.64
@@ -73,7 +73,7 @@ def test_positive_rudder_gives_negative_yaw_rate():
     assert state[5] < 0 and state[2] < 0
 
 
-def test_euler_one_substep_is_eq_9_10():
+def test_euler_one_substep_is_eq_8_9():
     rng = np.random.default_rng(0)
     for _ in range(200):
         eta = rng.uniform([-20, -20, -math.pi], [20, 20, math.pi])
@@ -118,7 +118,7 @@ def test_paper_single_euler_step_diverges_under_full_thrust_and_rudder():
     assert not all(map(math.isfinite, state)) or abs(state[3]) > 100
 
 
-def test_saturation_is_eq_3():
+def test_saturation_is_eq_4():
     low, high = np.array([-86.0, -MAX_RUDDER]), np.array([86.0, MAX_RUDDER])
     np.testing.assert_array_equal(saturate(np.array([100.0, -1.0]), low, high), [86.0, -MAX_RUDDER])
     np.testing.assert_array_equal(saturate(np.array([3.0, 0.1]), low, high), [3.0, 0.1])

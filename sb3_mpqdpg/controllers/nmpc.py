@@ -25,7 +25,7 @@ class NMPC(TrackingController):
         s.t.  x_{i+1} = F(x_i, tau_i),  low <= tau_i <= high,
 
     with ``e_i`` the position error against the known future reference ``d(t + i Ts)``: the paper's
-    stage cost (eq. 14) and input bounds. Applies ``tau_0``. IPOPT starts from the better (by that
+    stage cost (eq. 15) and input bounds. Applies ``tau_0``. IPOPT starts from the better (by that
     cost) of two guesses: the previous solution shifted by one step, and a rollout of the LOS-PID
     controller over the horizon. Without the second, a short horizon falls into local minima on RT2's
     sharp peaks. ``horizon=40`` (4 s at Ts = 0.1 s) and the terminal weight ``w_N = 10`` (a

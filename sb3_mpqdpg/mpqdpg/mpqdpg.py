@@ -40,10 +40,10 @@ class MPQTarget(NamedTuple):
     """What Algorithm 1 computes before it touches any network, for one minibatch."""
 
     current_q: list[th.Tensor]  # m x [B]  Q_j(s_l, a_l), each with its own critic's graph
-    eabe: th.Tensor  # [m]  EABE_j (Algorithm 1, eq. 21)
+    eabe: th.Tensor  # [m]  EABE_j (Algorithm 1, eq. 20)
     critic_index: int  # c, the critic to train
-    next_action_index: th.Tensor  # [B]  i*: the actor whose action is sub-greedy under Q_c (eq. 26-27)
-    target: th.Tensor  # [B]  Y^c (eq. 28)
+    next_action_index: th.Tensor  # [B]  i*: the actor whose action is sub-greedy under Q_c (eq. 27-28)
+    target: th.Tensor  # [B]  Y^c (eq. 29)
 
 
 class MPQDPG(OffPolicyAlgorithm):
@@ -54,11 +54,11 @@ class MPQDPG(OffPolicyAlgorithm):
     Policy Gradient for Tracking Control of Autonomous Underwater Vehicles", IEEE TNNLS.
 
     n actors and m critics, no target networks (Algorithm 1). Every gradient step:
-    the critic with the largest expected absolute Bellman error (EABE, eq. 21) is trained towards
-    the Multi Pseudo Q-learning target (eq. 26-28): the next action is the sub-greedy action under
+    the critic with the largest expected absolute Bellman error (EABE, eq. 20) is trained towards
+    the Multi Pseudo Q-learning target (eq. 27-29): the next action is the sub-greedy action under
     that critic among the n actors' actions, valued by the average of the other m - 1 critics;
     then one actor drawn uniformly is trained by the deterministic policy gradient through that
-    critic (eq. 25). Acting uses the mean of the actors (eq. 16) plus exploration noise.
+    critic (eq. 25). Acting uses the mean of the actors (eq. 19) plus exploration noise.
 
     Defaults are the paper's (Appendix B and Section V) except where marked *ours*.
 
@@ -222,12 +222,12 @@ class MPQDPG(OffPolicyAlgorithm):
                 c = int(th.argmax(eabe).item())  # the worst critic is the one trained
             else:
                 c = int(np.random.randint(self.n_critics))
-            # sub-greedy next action under Q_c among the actors' actions, per sample (eq. 26-27)
+            # sub-greedy next action under Q_c among the actors' actions, per sample (eq. 27-28)
             best = next_q[c].argmax(dim=0)  # [B]
             q_at_best = next_q.gather(1, best.view(1, 1, -1).expand(self.n_critics, 1, -1)).squeeze(1)  # [m, B]
             others = th.ones(self.n_critics, 1, device=q_at_best.device)
             others[c] = 0.0
-            # MPQ target, eq. (28): the other m - 1 critics' average at the sub-greedy action
+            # MPQ target, eq. (29): the other m - 1 critics' average at the sub-greedy action
             target = rewards + bootstrap * (others * q_at_best).sum(dim=0) / (self.n_critics - 1)  # [B]
         return MPQTarget(current_q, eabe, c, best, target)
 
@@ -249,7 +249,7 @@ class MPQDPG(OffPolicyAlgorithm):
             mpq = self.mpq_target(replay_data)
             c = mpq.critic_index
 
-            # update only critic c: L(omega_c) = mean_l (Q_c(s_l, a_l) - Y^c)^2, eq. (22)
+            # update only critic c: L(omega_c) = mean_l (Q_c(s_l, a_l) - Y^c)^2, eq. (21)
             critic_loss = F.mse_loss(mpq.current_q[c], mpq.target)
             critic_optimizer = self.policy.critic_optimizers[c]
             critic_optimizer.zero_grad(set_to_none=True)

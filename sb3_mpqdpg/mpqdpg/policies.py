@@ -119,7 +119,7 @@ class _Ensemble(nn.Module):
 
 
 class ActorEnsemble(_Ensemble):
-    """The n actors of eq. (16); ``forward`` evaluates all of them at once."""
+    """The n actors of eq. (19); ``forward`` evaluates all of them at once."""
 
     def forward(self, features: th.Tensor) -> th.Tensor:
         """All actors' actions ``[n, B, action_dim]`` for features ``[B, features_dim]`` (no gradient)."""
@@ -168,7 +168,7 @@ class CriticEnsemble(_Ensemble):
 class MPQDPGPolicy(BasePolicy):
     """Hybrid actors-critics policy of MPQ-DPG (Section IV-A): n actors, m critics, no target networks.
 
-    Acting uses the average policy of eq. (16), ``mu_f(s) = (1/n) sum_i mu_theta_i(s)``.
+    Acting uses the average policy of eq. (19), ``mu_f(s) = (1/n) sum_i mu_theta_i(s)``.
     Every actor and every critic has its own optimizer (``actor_optimizers[i]``,
     ``critic_optimizers[j]``), so that training one member leaves the others untouched.
 
@@ -309,7 +309,7 @@ class MPQDPGPolicy(BasePolicy):
         return self._predict(obs, deterministic=deterministic)
 
     def _predict(self, observation: PyTorchObs, deterministic: bool = True) -> th.Tensor:
-        # eq. (16): the average of the n actors (exploration noise is added by the algorithm)
+        # eq. (19): the average of the n actors (exploration noise is added by the algorithm)
         return self.actor(self.features(observation)).mean(dim=0)
 
 
