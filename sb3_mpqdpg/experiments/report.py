@@ -131,6 +131,11 @@ def markdown_table(spec: Spec, out: Path) -> str:
     return "\n".join(lines)
 
 
+def _cost(x: np.ndarray) -> np.ndarray:
+    """-total reward, for a log axis (rewards here are never positive)."""
+    return np.maximum(-np.asarray(x, dtype=np.float64), 1e-3)
+
+
 def _smooth(x: np.ndarray, k: int) -> np.ndarray:
     if k <= 1 or len(x) < k:
         return x
@@ -157,12 +162,12 @@ def figures(spec: Spec, out: Path, folder: Path) -> list[Path]:
             fig, ax = plt.subplots(figsize=(8, 5))
             for i, (variant, row) in enumerate(mine.items()):
                 if per_trial:
-                    ax.plot(np.arange(1, row.episodes + 1), row.per_seed[0], color=f"C{i}", lw=0.8, label=variant)
+                    ax.plot(np.arange(1, row.episodes + 1), _cost(row.per_seed[0]), color=f"C{i}", lw=0.8, label=variant)
                 else:
                     x = np.arange(1, row.episodes + 1)[k - 1 :]
-                    ax.plot(x, _smooth(row.R, k), color=f"C{i}", label=f"{variant} ({row.seeds} seeds)")
-                    ax.fill_between(x, _smooth(row.per_seed.min(0), k), _smooth(row.per_seed.max(0), k), color=f"C{i}", alpha=0.15)
-            ax.set(xlabel="episode", ylabel="total reward", yscale="symlog",
+                    ax.plot(x, _cost(_smooth(row.R, k)), color=f"C{i}", label=f"{variant} ({row.seeds} seeds)")
+                    ax.fill_between(x, _cost(_smooth(row.per_seed.min(0), k)), _cost(_smooth(row.per_seed.max(0), k)), color=f"C{i}", alpha=0.15)
+            ax.set(xlabel="episode", ylabel="cost = -total reward (log)", yscale="log",
                    title=f"{trajectory}: " + ("one learning trial (seed of the first run)" if per_trial else f"average total reward, {k}-episode moving mean, min-max over seeds"))  # fmt: skip
             ax.grid(alpha=0.3)
             ax.legend(fontsize=8)
@@ -181,8 +186,9 @@ def figures(spec: Spec, out: Path, folder: Path) -> list[Path]:
             for i, (rand, eabe) in enumerate(pairs):
                 for j, variant in enumerate((eabe, rand)):
                     row = mine[variant]
-                    ax.plot(np.arange(1, row.episodes + 1)[k - 1 :], _smooth(row.R, k), color=f"C{2 * i + j}", label=variant)
-            ax.set(xlabel="episode", ylabel="average total reward", yscale="symlog", title=f"{trajectory}: EABE against random critic selection")
+                    ax.plot(np.arange(1, row.episodes + 1)[k - 1 :], _cost(_smooth(row.R, k)), color=f"C{2 * i + j}", label=variant)
+            ax.set(xlabel="episode", ylabel="cost = -average total reward (log)", yscale="log",
+                   title=f"{trajectory}: EABE against random critic selection")  # fmt: skip
             ax.grid(alpha=0.3)
             ax.legend(fontsize=8)
             fig.tight_layout()
@@ -204,7 +210,7 @@ def figures(spec: Spec, out: Path, folder: Path) -> list[Path]:
                         best = dict(data)
                 episodes, rewards = read_eval(cfg.folder(out))
                 if len(episodes):
-                    ax_e.plot(episodes, rewards, color=f"C{i}", lw=0.8, alpha=0.8, label=variant if cfg is cfgs[0] else None)
+                    ax_e.plot(episodes, _cost(rewards), color=f"C{i}", lw=0.8, alpha=0.8, label=variant if cfg is cfgs[0] else None)
             if best is not None:
                 if not drew_reference:
                     ax8.plot(best["reference"][:, 0], best["reference"][:, 1], "k--", lw=1.2, label="reference")
@@ -218,7 +224,7 @@ def figures(spec: Spec, out: Path, folder: Path) -> list[Path]:
         fig8.tight_layout()
         written.append(folder / f"fig8_best_trajectories_{trajectory}.png")
         fig8.savefig(written[-1], dpi=100)
-        ax_e.set(xlabel="episode", ylabel="deterministic evaluation reward", yscale="symlog",
+        ax_e.set(xlabel="episode", ylabel="cost = -evaluation reward (log)", yscale="log",
                  title=f"{trajectory}: deterministic policy from fixed starts (every seed)")  # fmt: skip
         ax_e.grid(alpha=0.3)
         ax_e.legend(fontsize=8)
