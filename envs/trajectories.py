@@ -67,6 +67,10 @@ class TrackingTask:
     position_bounds: tuple[tuple[float, float], tuple[float, float]]
 
 
+#: The fixed start of the paper's PIDNN / RBF-NN / MPQ-DPG comparison on RT1 (Section V-B), as
+#: ``reset(options=...)`` takes it.
+PAPER_FIXED_START = {"eta": [16.0, -1.0, math.pi / 3], "phi": [1.0, 0.1, 0.0]}
+
 #: The paper's two tasks (Section V). Start regions: ([14, 16], [-1, 1]) for RT1 and
 #: ([-41, -39], [-1, 1]) for RT2.
 PAPER_TASKS: dict[str, TrackingTask] = {

@@ -13,7 +13,6 @@ the algorithm.
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import gymnasium as gym
@@ -21,6 +20,7 @@ import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.logger import Figure, TensorBoardOutputFormat
 
+from envs.trajectories import PAPER_FIXED_START
 from sb3_mpqdpg.evaluation import EpisodeRecord, run_episode
 
 #: A value within this relative distance of its bound counts as saturated (float32 action bounds).
@@ -117,7 +117,7 @@ class TrackingEvalCallback(BaseCallback):
             self.env_id, self.env_kwargs = spec.id, {**spec.kwargs, **self.env_kwargs}
         self.eval_env = gym.make(self.env_id, **self.env_kwargs)
         if self.start is None and getattr(self.eval_env.unwrapped, "trajectory_name", None) == "RT1":
-            self.start = {"eta": [16.0, -1.0, math.pi / 3], "phi": [1.0, 0.1, 0.0]}
+            self.start = PAPER_FIXED_START
 
     def _on_step(self) -> bool:
         if self.n_calls % self.eval_freq == 0:

@@ -27,12 +27,13 @@ import torch as th
 from stable_baselines3.common.callbacks import CheckpointCallback
 
 import sb3_mpqdpg  # noqa: F401  (registers the env ids)
+from envs.trajectories import PAPER_FIXED_START
 from sb3_mpqdpg import MPQDPG
 from sb3_mpqdpg.evaluation import plot_episodes, run_episode
 
 #: Evaluation starts: the paper's fixed start for RT1 (Section V-B); the centre of RT2's start region.
 FIXED_STARTS = {
-    "RT1": {"eta": [16.0, -1.0, math.pi / 3], "phi": [1.0, 0.1, 0.0]},
+    "RT1": PAPER_FIXED_START,
     "RT2": {"eta": [-40.0, 0.0, math.pi / 2], "phi": [1.25, 0.0, 0.0]},
 }
 

@@ -27,11 +27,11 @@ import gymnasium as gym
 import numpy as np
 
 import sb3_mpqdpg  # noqa: F401  (registers the env ids)
+from envs.trajectories import PAPER_FIXED_START
 from sb3_mpqdpg.callbacks import episode_metrics
 from sb3_mpqdpg.controllers import CONTROLLERS, make_controller
 from sb3_mpqdpg.evaluation import EpisodeRecord, plot_episodes, run_episode
 
-PAPER_START = {"eta": [16.0, -1.0, math.pi / 3], "phi": [1.0, 0.1, 0.0]}
 
 
 def load_model(spec: str) -> Any:
@@ -60,7 +60,7 @@ def parse_start(text: str | None) -> dict | None:
     if text is None or text == "random":
         return None
     if text == "paper":
-        return PAPER_START
+        return PAPER_FIXED_START
     try:
         values = [float(v) for v in text.split(",")]
     except ValueError:

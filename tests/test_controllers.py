@@ -1,6 +1,5 @@
 """Baseline controllers and the one evaluation path."""
 
-import math
 
 import gymnasium as gym
 import numpy as np
@@ -11,7 +10,7 @@ from sb3_mpqdpg.controllers import CONTROLLERS, LOSPID, NMPC, PIDNN, make_contro
 from sb3_mpqdpg.evaluate import evaluate, main, parse_start
 from sb3_mpqdpg.evaluation import run_episode
 
-PAPER_START = {"eta": [16.0, -1.0, math.pi / 3], "phi": [1.0, 0.1, 0.0]}
+from envs.trajectories import PAPER_FIXED_START as PAPER_START
 #: RMS tracking error after the first 20 s from the paper's fixed start on RT1, measured
 #: (los-pid 0.072 m, pidnn 0.114 m, rbf-nn 0.063 m; docs/controllers.md), with ~40% to spare.
 LATE_RMS_BOUND = {"los-pid": 0.10, "pidnn": 0.16, "rbf-nn": 0.09}

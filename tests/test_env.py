@@ -12,7 +12,7 @@ import envs
 from envs import MAX_RUDDER, MAX_THRUST, RemusTrackingEnv
 from envs.remus import integrate
 
-PAPER_START = {"eta": [16.0, -1.0, math.pi / 3], "phi": [1.0, 0.1, 0.0]}
+from envs.trajectories import PAPER_FIXED_START as PAPER_START
 
 
 @pytest.mark.parametrize("env_id", envs.ENV_IDS)

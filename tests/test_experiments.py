@@ -33,7 +33,7 @@ variants:
   ddpg: {{algo: ddpg_paper, conf: zoo_configs/ddpg_paper.yml, hyperparams: {SMALL}}}
 """
     if extra_variant:
-        text += f"  mpqdpg-n2: {{algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {{n_actors: 2, n_critics: 2, policy_kwargs: {{net_arch: [8, 8]}}, learning_starts: 30}}}}\n"
+        text += "  mpqdpg-n2: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {n_actors: 2, n_critics: 2, policy_kwargs: {net_arch: [8, 8]}, learning_starts: 30}}\n"
     path = tmp_path / f"{name}.yml"
     path.write_text(text)
     return path
@@ -93,6 +93,7 @@ def test_report_statistics_match_a_hand_computation(tmp_path):
     R_ddpg = np.array([-1000, -900, -800, -700, -600, -500])
     R_mpq = np.array([-600, -500, -400, -300, -200, -200])
     ddpg, mpq = rows[("RT1", "ddpg")], rows[("RT1", "mpqdpg-n2")]
+    np.testing.assert_array_equal(mpq.R, R_mpq)
     np.testing.assert_array_equal(ddpg.R, R_ddpg)
     assert ddpg.R_best == -500 and mpq.R_best == -200
     assert ddpg.R_av == pytest.approx(np.mean([-800, -700, -600, -500])) == pytest.approx(-650)

@@ -30,11 +30,11 @@ from typing import Any
 
 import numpy as np
 
+from envs.trajectories import PAPER_FIXED_START
 from sb3_mpqdpg.experiments.spec import RunConfig, Spec
 
 EPISODE_FIELDS = ["episode", "timesteps", "total_reward", "rms_error", "wall_time"]
 EVAL_FIELDS = ["episode", "timesteps", "eval_reward", "eval_rms_error"]
-PAPER_START = {"eta": [16.0, -1.0, math.pi / 3], "phi": [1.0, 0.1, 0.0]}
 
 
 def _algo_class(algo: str):
@@ -66,7 +66,7 @@ def _truncate_csv(path: Path, fields: list[str], last_episode: int) -> None:
 
 def eval_starts(cfg: RunConfig) -> list[dict | int]:
     """The fixed evaluation starts: RT1's paper start, then seeded random starts."""
-    starts: list[dict | int] = [PAPER_START] if cfg.trajectory == "RT1" else []
+    starts: list[dict | int] = [PAPER_FIXED_START] if cfg.trajectory == "RT1" else []
     seed = 10_000
     while len(starts) < cfg.eval_episodes:
         starts.append(seed)
