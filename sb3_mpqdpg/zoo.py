@@ -124,13 +124,15 @@ if __name__ == "__main__":
     main()
 
 
-def load_hyperparams(conf_file: str | Path, env_id: str, n_actions: int) -> dict[str, Any]:
+def load_hyperparams(conf_file: str | Path, env_id: str, n_actions: int, overrides: dict[str, Any] | None = None) -> dict[str, Any]:
     """The constructor keyword arguments of one env block of a zoo config, as rl_zoo3 would build them.
 
     Handles what this project's configs use: ``policy_kwargs`` (a Python string), ``noise_type`` /
     ``noise_std`` / ``noise_dt`` (to an ``ActionNoise``), and drops what belongs to the launcher
-    (``n_timesteps``, ``policy``, ``callback``). Scripts (the experiment runner) read the configs
-    through this, so the hyper-parameters live only in ``zoo_configs/`` and the class defaults.
+    (``n_timesteps``, ``policy``, ``callback``). ``overrides`` are merged into the block first, as
+    rl_zoo3's ``-params`` would (so ``{"noise_dt": 0.01}`` changes the noise). Scripts (the experiment
+    runner) read the configs through this, so the hyper-parameters live only in ``zoo_configs/`` and
+    the class defaults.
     """
     import yaml
     from torch import nn  # noqa: F401  (names for policy_kwargs strings, as in rl_zoo3)
@@ -139,7 +141,7 @@ def load_hyperparams(conf_file: str | Path, env_id: str, n_actions: int) -> dict
         blocks = yaml.safe_load(f)
     if env_id not in blocks:
         raise ValueError(f"{conf_file} has no block for {env_id!r} (it has {sorted(blocks)})")
-    params = dict(blocks[env_id])
+    params = {**blocks[env_id], **(overrides or {})}
     for key in ("n_timesteps", "policy", "callback"):
         params.pop(key, None)
     unsupported = {"normalize", "n_envs", "frame_stack", "env_wrapper", "vec_env_wrapper"} & set(params)

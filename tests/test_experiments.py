@@ -166,8 +166,38 @@ def test_bad_specs(tmp_path, text, message):
 
 
 def test_published_specs_load():
-    for name in ("paper.yml", "publish.yml", "pilot.yml"):
+    for name in ("paper.yml", "publish.yml", "pilot.yml", "learns_better.yml"):
         spec = load_spec(REPO / "experiments" / name)
         assert spec.runs()
     paper = load_spec(REPO / "experiments" / "paper.yml")
     assert paper.episodes == 1500 and len(paper.seeds) == 5 and set(paper.trajectories) == {"RT1", "RT2"}
+
+
+def test_reward_scale_changes_what_is_learned_not_what_is_reported(tmp_path):
+    import pickle
+
+    path = tmp_path / "scaled.yml"
+    path.write_text(f"""name: scaled
+episodes: 2
+seeds: [0]
+trajectories: [RT2]
+checkpoint_every: 1
+eval_every: 5
+eval_episodes: 1
+env_kwargs: {{episode_steps: 40}}
+variants:
+  scaled: {{algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, reward_scale: 0.01, hyperparams: {SMALL}}}
+""")
+    spec = load_spec(path)
+    (cfg,) = spec.runs()
+    assert cfg.reward_scale == 0.01
+    run_spec(spec, tmp_path / "out", executor="serial")
+    folder = cfg.folder(tmp_path / "out")
+    first = float(read_rows(folder / "episodes.csv")[0]["total_reward"])
+    with open(folder / "checkpoint" / "replay_buffer.pkl", "rb") as f:
+        buffer = pickle.load(f)
+    learned = float(buffer.rewards[:40].sum())
+    assert learned == pytest.approx(0.01 * first, rel=1e-4)  # the buffer holds scaled rewards
+    with pytest.raises(ValueError, match="reward_scale"):
+        path.write_text(path.read_text().replace("reward_scale: 0.01", "reward_scale: -1"))
+        load_spec(path)

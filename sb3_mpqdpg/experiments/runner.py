@@ -79,6 +79,7 @@ def run_one(cfg: RunConfig, out: str | Path) -> dict[str, Any]:
     import gymnasium as gym
     import torch as th
     from stable_baselines3.common.callbacks import BaseCallback
+    from stable_baselines3.common.monitor import Monitor
 
     import sb3_mpqdpg  # noqa: F401  (registers the envs)
     from sb3_mpqdpg.common.denormals import flush_denormals
@@ -99,7 +100,9 @@ def run_one(cfg: RunConfig, out: str | Path) -> dict[str, Any]:
     _write_json(folder / "config.json", asdict(cfg))
 
     algo = _algo_class(cfg.algo)
-    env = gym.make(cfg.env_id, **cfg.env_kwargs)
+    env = Monitor(gym.make(cfg.env_id, **cfg.env_kwargs))  # totals in the paper's units ...
+    if cfg.reward_scale != 1.0:  # ... whatever the algorithm learns from
+        env = gym.wrappers.TransformReward(env, lambda r: cfg.reward_scale * r)
     steps_per_episode = env.unwrapped.episode_steps
     resumed = state["episodes"] > 0
     if resumed:
@@ -110,7 +113,7 @@ def run_one(cfg: RunConfig, out: str | Path) -> dict[str, Any]:
         state["resumes"] += 1
     else:
         n_actions = int(np.prod(env.action_space.shape))
-        params = {**load_hyperparams(cfg.conf, cfg.env_id, n_actions), **copy.deepcopy(cfg.hyperparams)}
+        params = load_hyperparams(cfg.conf, cfg.env_id, n_actions, copy.deepcopy(cfg.hyperparams))
         model = algo("MlpPolicy", env, seed=cfg.seed, device="cpu", tensorboard_log=str(folder / "tensorboard"), **params)
     eval_env = gym.make(cfg.env_id, **cfg.env_kwargs)
     starts = eval_starts(cfg)
@@ -121,6 +124,7 @@ def run_one(cfg: RunConfig, out: str | Path) -> dict[str, Any]:
             self.started = time.perf_counter() - state["wall_time"]
             self.errors: list[float] = []
             self.best = float(np.load(best_file)["eval_reward"]) if best_file.exists() else -math.inf
+            self.finished: int | None = None
 
         def _on_step(self) -> bool:
             info = self.locals["infos"][0]
@@ -135,14 +139,22 @@ def run_one(cfg: RunConfig, out: str | Path) -> dict[str, Any]:
                 csv.writer(f).writerow([episode, self.num_timesteps, info["episode"]["r"],
                                         float(np.sqrt(np.mean(np.square(self.errors)))), round(wall, 2)])  # fmt: skip
             self.errors = []
+            self.finished = episode  # evaluated and checkpointed at the end of this rollout
+            return True
+
+        def _on_rollout_end(self) -> None:
+            # SB3 calls on_step before it stores the step's transition; at the rollout's end the
+            # episode's last transition is in the replay buffer, so the checkpoint misses nothing
+            episode, self.finished = self.finished, None
+            if episode is None:
+                return
             if episode % cfg.eval_every == 0 or episode == cfg.episodes:
                 self._evaluate(episode)
             if episode % cfg.checkpoint_every == 0 and episode < cfg.episodes:
-                state["wall_time"] = wall
+                state["wall_time"] = time.perf_counter() - self.started
                 self.model.save(ckpt / "model.zip")
                 self.model.save_replay_buffer(ckpt / "replay_buffer.pkl")
                 _write_json(state_file, state)
-            return True
 
         def _evaluate(self, episode: int) -> None:
             records = [run_episode(self.model, eval_env, seed=s if isinstance(s, int) else 0,

@@ -16,6 +16,11 @@ A spec is a YAML file::
       mpqdpg-n2: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {n_actors: 2, n_critics: 2}}
       mpqdpg-n2-random:
         {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {critic_selection: random}, trajectories: [RT1]}
+      mpqdpg-n2-scaled: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, reward_scale: 0.01}
+
+A variant may also set ``seeds``, ``trajectories``, ``env_kwargs`` (merged over the spec's) and
+``reward_scale``: the rewards the algorithm learns from are multiplied by it, while every reported
+total reward stays in the paper's units (the scaling wraps the env outside SB3's ``Monitor``).
 
 Hyper-parameters come from the zoo config named by ``conf`` (relative paths are taken from the
 repository root, then from the spec's folder); ``hyperparams`` holds only what makes the variant
@@ -51,6 +56,7 @@ class RunConfig:
     eval_every: int
     eval_episodes: int
     env_kwargs: dict[str, Any] = field(default_factory=dict)
+    reward_scale: float = 1.0
 
     @property
     def env_id(self) -> str:
@@ -81,7 +87,8 @@ class Spec:
                 for seed in v.get("seeds", self.seeds):
                     out.append(RunConfig(self.name, variant, v["algo"], self._conf(v["conf"]), dict(v.get("hyperparams", {})),
                                          trajectory, int(seed), self.episodes, self.checkpoint_every, self.eval_every,
-                                         self.eval_episodes, dict(self.env_kwargs)))  # fmt: skip
+                                         self.eval_episodes, {**self.env_kwargs, **v.get("env_kwargs", {})},
+                                         float(v.get("reward_scale", 1.0))))  # fmt: skip
         return out
 
     def _conf(self, conf: str) -> str:
@@ -117,10 +124,13 @@ def load_spec(path: str | Path) -> Spec:
             raise ValueError(f"spec {path}: variant {name!r} needs algo in {ALGOS}, got {v.get('algo')!r}")
         if "conf" not in v:
             raise ValueError(f"spec {path}: variant {name!r} needs a zoo config ('conf')")
-        unknown = set(v) - {"algo", "conf", "hyperparams", "trajectories", "seeds"}
+        unknown = set(v) - {"algo", "conf", "hyperparams", "trajectories", "seeds", "env_kwargs", "reward_scale"}
         if unknown:
             raise ValueError(f"spec {path}: variant {name!r} has unknown keys {sorted(unknown)}")
         spec._conf(v["conf"])
+        scale = v.get("reward_scale", 1.0)
+        if not (isinstance(scale, (int, float)) and scale > 0):
+            raise ValueError(f"spec {path}: variant {name!r}: reward_scale must be a positive number, got {scale!r}")
     if spec.baseline is not None and spec.baseline not in spec.variants:
         raise ValueError(f"spec {path}: baseline {spec.baseline!r} is not a variant")
     return spec
