@@ -93,6 +93,7 @@ def run_one(cfg: RunConfig, out: str | Path) -> dict[str, Any]:
         return json.loads(done_file.read_text())
     th.set_num_threads(1)
     ckpt = folder / "checkpoint"
+    ckpt.mkdir(exist_ok=True)
     state_file = ckpt / "state.json"
     state = json.loads(state_file.read_text()) if state_file.exists() else {"episodes": 0, "wall_time": 0.0, "resumes": 0}
     _truncate_csv(folder / "episodes.csv", EPISODE_FIELDS, state["episodes"])
