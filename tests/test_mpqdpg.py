@@ -288,6 +288,18 @@ def test_vec_env_callbacks_and_evaluate_policy():
     assert np.isfinite(mean)
 
 
+def test_n_step_returns_use_the_buffers_discounts():
+    from stable_baselines3.common.buffers import NStepReplayBuffer
+
+    model = make(env="Pendulum-v1", n_steps=3, seed=0)
+    model.learn(80)
+    assert isinstance(model.replay_buffer, NStepReplayBuffer)
+    data = model.replay_buffer.sample(16)
+    assert data.discounts is not None
+    target = model.mpq_target(data)
+    assert target.target.shape == (16,) and th.all(th.isfinite(target.target))
+
+
 def test_noise_off_and_lr_schedules():
     model = make(env="Pendulum-v1", action_noise=None, learning_rate=lambda p: 1e-3 * p, actor_learning_rate=lambda p: 1e-4 * (1 + p))
     assert model.action_noise is None
