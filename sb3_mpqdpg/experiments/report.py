@@ -142,6 +142,18 @@ def _smooth(x: np.ndarray, k: int) -> np.ndarray:
     return np.convolve(x, np.ones(k) / k, mode="valid")
 
 
+def _finish(fig, ax, path: Path, written: list[Path], legend_size: int = 8) -> None:
+    """Grid, legend, layout; save to ``path`` and close."""
+    import matplotlib.pyplot as plt
+
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=legend_size)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    written.append(path)
+
+
 def figures(spec: Spec, out: Path, folder: Path) -> list[Path]:
     """Figs. 5-8 of the paper (and the deterministic-evaluation curves) into ``folder``."""
     import matplotlib
@@ -169,12 +181,7 @@ def figures(spec: Spec, out: Path, folder: Path) -> list[Path]:
                     ax.fill_between(x, _cost(_smooth(row.per_seed.min(0), k)), _cost(_smooth(row.per_seed.max(0), k)), color=f"C{i}", alpha=0.15)
             ax.set(xlabel="episode", ylabel="cost = -total reward (log)", yscale="log",
                    title=f"{trajectory}: " + ("one learning trial (seed of the first run)" if per_trial else f"average total reward, {k}-episode moving mean, min-max over seeds"))  # fmt: skip
-            ax.grid(alpha=0.3)
-            ax.legend(fontsize=8)
-            fig.tight_layout()
-            written.append(folder / f"{name}_{trajectory}.png")
-            fig.savefig(written[-1], dpi=100)
-            plt.close(fig)
+            _finish(fig, ax, folder / f"{name}_{trajectory}.png", written)
         # Fig. 7: EABE against random critic selection
         pairs = [(v, e) for v in mine for e in mine
                  if spec.variants[v].get("hyperparams", {}).get("critic_selection") == "random"
@@ -189,12 +196,7 @@ def figures(spec: Spec, out: Path, folder: Path) -> list[Path]:
                     ax.plot(np.arange(1, row.episodes + 1)[k - 1 :], _cost(_smooth(row.R, k)), color=f"C{2 * i + j}", label=variant)
             ax.set(xlabel="episode", ylabel="cost = -average total reward (log)", yscale="log",
                    title=f"{trajectory}: EABE against random critic selection")  # fmt: skip
-            ax.grid(alpha=0.3)
-            ax.legend(fontsize=8)
-            fig.tight_layout()
-            written.append(folder / f"fig7_ablation_{trajectory}.png")
-            fig.savefig(written[-1], dpi=100)
-            plt.close(fig)
+            _finish(fig, ax, folder / f"fig7_ablation_{trajectory}.png", written)
         # Fig. 8: the best evaluation trajectory of each variant; and the evaluation curves
         fig8, ax8 = plt.subplots(figsize=(7, 7))
         fig_e, ax_e = plt.subplots(figsize=(8, 5))
@@ -219,20 +221,10 @@ def figures(spec: Spec, out: Path, folder: Path) -> list[Path]:
                          label=f"{variant} (eval reward {float(best['eval_reward']):.0f}, episode {int(best['episode'])})")  # fmt: skip
         ax8.set(xlabel="x (m)", ylabel="y (m)", title=f"{trajectory}: best deterministic evaluation of each variant")
         ax8.set_aspect("equal", adjustable="datalim")
-        ax8.legend(fontsize=7)
-        ax8.grid(alpha=0.3)
-        fig8.tight_layout()
-        written.append(folder / f"fig8_best_trajectories_{trajectory}.png")
-        fig8.savefig(written[-1], dpi=100)
+        _finish(fig8, ax8, folder / f"fig8_best_trajectories_{trajectory}.png", written, legend_size=7)
         ax_e.set(xlabel="episode", ylabel="cost = -evaluation reward (log)", yscale="log",
                  title=f"{trajectory}: deterministic policy from fixed starts (every seed)")  # fmt: skip
-        ax_e.grid(alpha=0.3)
-        ax_e.legend(fontsize=8)
-        fig_e.tight_layout()
-        written.append(folder / f"eval_curves_{trajectory}.png")
-        fig_e.savefig(written[-1], dpi=100)
-        plt.close(fig8)
-        plt.close(fig_e)
+        _finish(fig_e, ax_e, folder / f"eval_curves_{trajectory}.png", written)
     return written
 
 
