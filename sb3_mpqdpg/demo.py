@@ -69,7 +69,7 @@ def main(argv=None) -> dict[str, float]:
     saved = sorted(checkpoints.glob("mpqdpg_*_steps.zip"), key=lambda p: int(p.stem.split("_")[-2]))
     if args.resume and saved:
         print(f"resuming from {saved[-1]}")
-        model = MPQDPG.load(saved[-1], env=env_id, tensorboard_log=str(out / "tensorboard"))
+        model = MPQDPG.load(saved[-1], env=gym.make(env_id), tensorboard_log=str(out / "tensorboard"))
         buffer = saved[-1].with_name(saved[-1].stem.replace("mpqdpg_", "mpqdpg_replay_buffer_") + ".pkl")
         if buffer.exists():
             model.load_replay_buffer(buffer)
