@@ -14,7 +14,7 @@ from stable_baselines3.common.utils import FloatSchedule, update_learning_rate
 from torch.nn import functional as F
 
 from sb3_mpqdpg.common.denormals import flush_denormals
-from sb3_mpqdpg.mpqdpg.policies import ActorEnsemble, CriticEnsemble, MlpPolicy, MPQDPGPolicy
+from sb3_mpqdpg.mpqdpg.policies import ActorEnsemble, CriticEnsemble, MlpPolicy, MPQDPGPolicy, check_ensemble_sizes
 
 SelfMPQDPG = TypeVar("SelfMPQDPG", bound="MPQDPG")
 
@@ -134,10 +134,7 @@ class MPQDPG(OffPolicyAlgorithm):
         device: th.device | str = "auto",
         _init_setup_model: bool = True,
     ):
-        if not (isinstance(n_actors, (int, np.integer)) and n_actors >= 1):
-            raise ValueError(f"n_actors must be an integer >= 1, got {n_actors!r}")
-        if not (isinstance(n_critics, (int, np.integer)) and n_critics >= 2):
-            raise ValueError(f"n_critics must be an integer >= 2 (the MPQ target averages the other critics), got {n_critics!r}")
+        n_actors, n_critics = check_ensemble_sizes(n_actors, n_critics)
         if critic_selection not in CRITIC_SELECTIONS:
             raise ValueError(f"critic_selection must be one of {CRITIC_SELECTIONS}, got {critic_selection!r}")
         if isinstance(action_noise, str) and action_noise != "ornstein-uhlenbeck":
@@ -171,8 +168,8 @@ class MPQDPG(OffPolicyAlgorithm):
         if self.env is not None and not isinstance(self.action_space, spaces.Box):
             raise ValueError(f"MPQDPG needs a continuous (Box) action space, got {self.action_space}")
         self.actor_learning_rate = actor_learning_rate
-        self.n_actors = int(n_actors)
-        self.n_critics = int(n_critics)
+        self.n_actors = n_actors
+        self.n_critics = n_critics
         self.critic_selection = critic_selection
         self.critic_weight_decay = critic_weight_decay
         self.flush_denormals = flush_denormals

@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
+import numpy as np
 import torch as th
 from gymnasium import spaces
 from stable_baselines3.common.policies import BasePolicy
@@ -25,6 +26,15 @@ from torch.nn import functional as F
 
 #: Appendix B: final-layer weights and biases drawn from U(-3e-3, 3e-3).
 FINAL_LAYER_INIT = 3e-3
+
+
+def check_ensemble_sizes(n_actors: Any, n_critics: Any) -> tuple[int, int]:
+    """``n_actors >= 1`` and ``n_critics >= 2`` (the MPQ target averages the other critics), as ints."""
+    if not (isinstance(n_actors, (int, np.integer)) and n_actors >= 1):
+        raise ValueError(f"n_actors must be an integer >= 1, got {n_actors!r}")
+    if not (isinstance(n_critics, (int, np.integer)) and n_critics >= 2):
+        raise ValueError(f"n_critics must be an integer >= 2 (the MPQ target averages the other critics), got {n_critics!r}")
+    return int(n_actors), int(n_critics)
 
 
 def _paper_init(layers: nn.ModuleList) -> None:
@@ -221,10 +231,7 @@ class MPQDPGPolicy(BasePolicy):
             squash_output=True,
             normalize_images=normalize_images,
         )
-        if not (isinstance(n_actors, int) and n_actors >= 1):
-            raise ValueError(f"n_actors must be an integer >= 1, got {n_actors!r}")
-        if not (isinstance(n_critics, int) and n_critics >= 2):
-            raise ValueError(f"n_critics must be an integer >= 2 (the MPQ target averages the other critics), got {n_critics!r}")
+        n_actors, n_critics = check_ensemble_sizes(n_actors, n_critics)
         if not (critic_weight_decay >= 0):
             raise ValueError(f"critic_weight_decay must be >= 0, got {critic_weight_decay!r}")
         if optimizer_kwargs is None and optimizer_class is th.optim.Adam:
