@@ -39,6 +39,7 @@ def ornstein_uhlenbeck_noise(action_dim: int, sigma: float = 0.32, theta: float 
 class MPQTarget(NamedTuple):
     """What Algorithm 1 computes before it touches any network, for one minibatch."""
 
+    features: th.Tensor  # [B, features]  the policy's features of s_l (the actor update reuses them)
     current_q: list[th.Tensor]  # m x [B]  Q_j(s_l, a_l), each with its own critic's graph
     eabe: th.Tensor  # [m]  EABE_j (Algorithm 1, eq. 20)
     critic_index: int  # c, the critic to train
@@ -226,7 +227,7 @@ class MPQDPG(OffPolicyAlgorithm):
             others[c] = 0.0
             # MPQ target, eq. (29): the other m - 1 critics' average at the sub-greedy action
             target = rewards + bootstrap * (others * q_at_best).sum(dim=0) / (self.n_critics - 1)  # [B]
-        return MPQTarget(current_q, eabe, c, best, target)
+        return MPQTarget(obs, current_q, eabe, c, best, target)
 
     def train(self, gradient_steps: int, batch_size: int = 64) -> None:
         self.policy.set_training_mode(True)
@@ -256,7 +257,7 @@ class MPQDPG(OffPolicyAlgorithm):
             # draw a new actor uniformly and update only it, through Q_c (eq. 25)
             a = int(np.random.randint(self.n_actors))
             actor = self.actor.members[a]
-            obs = self.policy.features(replay_data.observations)
+            obs = mpq.features
             actor_loss = -self.critic.members[c](obs, actor(obs)).mean()
             params = list(actor.parameters())
             grads = th.autograd.grad(actor_loss, params)  # the critic's weight gradients are not needed
