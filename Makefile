@@ -7,6 +7,8 @@ VENV ?= .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed-stamp
 DEMO_ARGS ?=
+# `make demo MODE=replay`: replay the agents in trained_agents/ (seconds) instead of training (minutes)
+MODE ?= train
 
 .PHONY: install test demo benchmark clean
 
@@ -22,7 +24,7 @@ test: $(STAMP)
 	$(PY) -m pytest -q -n 2 tests
 
 demo: $(STAMP)
-	$(PY) -m sb3_mpqdpg.demo $(DEMO_ARGS)
+	$(PY) -m sb3_mpqdpg.demo $(if $(filter replay,$(MODE)),--replay,) $(DEMO_ARGS)
 
 benchmark: $(STAMP)
 	$(PY) benchmarks/env_step.py

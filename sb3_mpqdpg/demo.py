@@ -2,6 +2,11 @@
 
     python -m sb3_mpqdpg.demo [--timesteps 150000] [--trajectory RT1] [--n-actors 2] [--n-critics 2]
                               [--out demo_output] [--seed 0] [--threads 1] [--resume]
+    python -m sb3_mpqdpg.demo --replay [--trajectory RT1] [--agents trained_agents]    # make demo MODE=replay
+
+``--replay`` trains nothing: it loads the agent published in ``trained_agents/`` for the trajectory
+(written by ``python -m sb3_mpqdpg.experiments export``), runs it from the fixed start below and
+writes ``OUT/replay_<trajectory>.png``, in seconds.
 
 Trains ``MPQDPG`` with the paper's hyper-parameters (a progress bar on the terminal, TensorBoard
 logs under ``OUT/tensorboard``; watch with ``tensorboard --logdir OUT/tensorboard``), saves the
@@ -51,6 +56,9 @@ def parse_args(argv=None) -> argparse.Namespace:
     parser.add_argument("--out", default="demo_output", help="output folder")
     parser.add_argument("--checkpoint-freq", type=int, default=20_000)
     parser.add_argument("--resume", action="store_true", help="continue from the last checkpoint in OUT")
+    parser.add_argument("--replay", action="store_true", help="replay the published agent instead of training")
+    parser.add_argument("--agents", default=str(Path(__file__).resolve().parents[1] / "trained_agents"),
+                        help="folder of published agents (for --replay)")
     args = parser.parse_args(argv)
     if args.timesteps < 1:
         parser.error("--timesteps must be >= 1")
@@ -59,11 +67,47 @@ def parse_args(argv=None) -> argparse.Namespace:
     return args
 
 
+def evaluate_and_plot(model, env_id: str, trajectory: str, seed: int, label: str, figure_path: Path, title: str):
+    """One deterministic episode from the trajectory's fixed start: print the figures, draw the panels."""
+    record = run_episode(model, gym.make(env_id), seed=seed, options=FIXED_STARTS[trajectory])
+    figure = plot_episodes({label: record}, figure_path, title=title)
+    print(f"evaluation episode from the fixed start: total reward {record.total_reward:.1f}, "
+          f"RMS tracking error {record.rms_error:.2f} m, max {record.max_error:.2f} m"
+          + (" (diverged)" if record.diverged else ""))  # fmt: skip
+    print(f"figure: {figure}")
+    return record
+
+
+def replay(args: argparse.Namespace, out: Path) -> dict[str, float]:
+    """Load the published agent for ``args.trajectory`` and run it once from the fixed start."""
+    import yaml
+
+    from sb3_mpqdpg.evaluate import load_model
+
+    env_id = f"RemusTracking-{args.trajectory}-v0"
+    found = sorted(Path(args.agents).glob(f"*/{env_id}_1/{env_id}.zip"))
+    if not found:
+        raise SystemExit(f"no published agent for {env_id} under {args.agents} "
+                         "(write one with `python -m sb3_mpqdpg.experiments export`)")  # fmt: skip
+    path = found[0]
+    source = yaml.safe_load((path.parent / "source.yml").read_text()) if (path.parent / "source.yml").exists() else {}
+    algo = source.get("algo", path.parents[1].name)
+    model = load_model(f"{algo}:{path}")
+    print(f"replaying {path}" + (f": {source['variant']} of spec {source['spec']!r}, seed {source['seed']}, "
+                                  f"after {source['episode']} training episodes" if source else ""))  # fmt: skip
+    record = evaluate_and_plot(model, env_id, args.trajectory, args.seed, source.get("variant", algo),
+                               out / f"replay_{args.trajectory}.png",
+                               f"{env_id}: published agent ({path.parents[1].name}), deterministic policy, fixed start")  # fmt: skip
+    return record.summary()
+
+
 def main(argv=None) -> dict[str, float]:
     args = parse_args(argv)
     th.set_num_threads(args.threads)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    if args.replay:
+        return replay(args, out)
     env_id = f"RemusTracking-{args.trajectory}-v0"
     checkpoints = out / "checkpoints"
     saved = sorted(checkpoints.glob("mpqdpg_*_steps.zip"), key=lambda p: int(p.stem.split("_")[-2]))
@@ -87,18 +131,10 @@ def main(argv=None) -> dict[str, float]:
     model_path = out / f"mpqdpg_{args.trajectory}.zip"
     model.save(model_path)
 
-    env = gym.make(env_id)
-    record = run_episode(model, env, seed=args.seed, options=FIXED_STARTS[args.trajectory])
-    figure = plot_episodes(
-        {f"MPQ-DPG n={args.n_actors}, m={args.n_critics}": record},
-        out / f"demo_{args.trajectory}.png",
-        title=f"{env_id} after {model.num_timesteps} training steps (deterministic policy, fixed start)",
-    )
     print(f"trained {model.num_timesteps} steps in {train_s / 60:.1f} min; model saved to {model_path}")
-    print(f"evaluation episode from the fixed start: total reward {record.total_reward:.1f}, "
-          f"RMS tracking error {record.rms_error:.2f} m, max {record.max_error:.2f} m"
-          + (" (diverged)" if record.diverged else ""))  # fmt: skip
-    print(f"figure: {figure}")
+    record = evaluate_and_plot(model, env_id, args.trajectory, args.seed, f"MPQ-DPG n={args.n_actors}, m={args.n_critics}",
+                               out / f"demo_{args.trajectory}.png",
+                               f"{env_id} after {model.num_timesteps} training steps (deterministic policy, fixed start)")  # fmt: skip
     print(f"TensorBoard: tensorboard --logdir {out / 'tensorboard'}")
     return record.summary()
 

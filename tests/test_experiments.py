@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from sb3_mpqdpg.experiments import load_spec, markdown_table, report, run_spec, table_rows
 from sb3_mpqdpg.experiments.report import PAPER_TABLE_I
@@ -201,3 +202,42 @@ variants:
     with pytest.raises(ValueError, match="reward_scale"):
         path.write_text(path.read_text().replace("reward_scale: 0.01", "reward_scale: -1"))
         load_spec(path)
+
+
+def test_the_best_agent_exports_loads_and_replays(tmp_path, capsys):
+    from sb3_mpqdpg import MPQDPG
+    from sb3_mpqdpg import demo, evaluate
+    from sb3_mpqdpg.experiments import export_agent
+    from sb3_mpqdpg.zoo import main as zoo
+
+    spec = load_spec(write_spec(tmp_path, name="agents", episodes=4, seeds="[0, 1]"))
+    out = tmp_path / "out"
+    run_spec(spec, out, executor="serial")
+    bests = {}
+    for cfg in spec.runs():
+        if cfg.variant == "mpqdpg-n2":
+            with np.load(cfg.folder(out) / "best_eval.npz") as data:
+                bests[cfg.seed] = float(data["eval_reward"])
+    agents = tmp_path / "trained_agents"
+    path = export_agent(spec, out, "mpqdpg-n2", "RT1", agents)
+    assert path == agents / "mpqdpg" / "RemusTracking-RT1-v0_1" / "RemusTracking-RT1-v0.zip"
+    source = yaml.safe_load((path.parent / "source.yml").read_text())
+    assert source["eval_reward"] == max(bests.values()) and source["seed"] == max(bests, key=bests.get)
+    # the exported agent acts as the best evaluated model did, and is smaller (no optimizer moments)
+    best_path = out / "RT1" / "mpqdpg-n2" / f"seed_{source['seed']}" / "best_model.zip"
+    best = MPQDPG.load(best_path, device="cpu")
+    agent = MPQDPG.load(path, device="cpu")
+    obs = np.random.default_rng(0).uniform(-1, 1, size=(16, agent.observation_space.shape[0])).astype(np.float32)
+    np.testing.assert_array_equal(agent.predict(obs, deterministic=True)[0], best.predict(obs, deterministic=True)[0])
+    assert path.stat().st_size < best_path.stat().st_size
+    # replayable with the evaluation CLI, the zoo's enjoy (env_kwargs from args.yml) and the demo
+    evaluate.main([str(path), "--env", "RemusTracking-RT1-v0", "--episodes", "1", "--out", str(tmp_path / "eval")])
+    zoo(["enjoy", "--algo", "mpqdpg", "--env", "RemusTracking-RT1-v0", "-f", str(agents), "--exp-id", "1",
+         "--no-render", "-n", "60"])  # fmt: skip
+    summary = demo.main(["--replay", "--agents", str(agents), "--out", str(tmp_path / "demo")])
+    assert (tmp_path / "demo" / "replay_RT1.png").exists() and np.isfinite(summary["total_reward"])
+    assert "replaying" in capsys.readouterr().out
+    with pytest.raises(SystemExit, match="no published agent"):
+        demo.main(["--replay", "--trajectory", "RT2", "--agents", str(agents), "--out", str(tmp_path / "demo")])
+    with pytest.raises(ValueError, match="not in spec"):
+        export_agent(spec, out, "td3", "RT1", agents)

@@ -1,8 +1,12 @@
-"""``python -m sb3_mpqdpg.experiments {run,report} SPEC [--out DIR] [--address ADDR]``.
+"""``python -m sb3_mpqdpg.experiments {run,report,export} SPEC [--out DIR] [--address ADDR]``.
 
     python -m sb3_mpqdpg.experiments run experiments/publish.yml            # on this machine, one run per core
     python -m sb3_mpqdpg.experiments run experiments/publish.yml --address auto   # on an existing Ray cluster
     python -m sb3_mpqdpg.experiments report experiments/publish.yml
+    python -m sb3_mpqdpg.experiments export experiments/publish.yml --variant mpqdpg-n4 --trajectory RT1
+
+``export`` writes the best-evaluated model of a variant (over its seeds) to ``--to`` (default
+``trained_agents``) in rl_zoo3's layout (see ``sb3_mpqdpg.experiments.export``).
 
 Results go to ``--out`` (default ``~/sb3_mpqdpg_results/<spec name>``, outside the work tree so that
 long runs survive a fresh checkout). A second ``run`` skips finished runs and resumes the others.
@@ -13,6 +17,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from sb3_mpqdpg.experiments.export import export_agent
 from sb3_mpqdpg.experiments.report import report
 from sb3_mpqdpg.experiments.runner import run_spec
 from sb3_mpqdpg.experiments.spec import load_spec
@@ -24,14 +29,19 @@ def default_out(name: str) -> Path:
 
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("command", choices=["run", "report"])
+    parser.add_argument("command", choices=["run", "report", "export"])
     parser.add_argument("spec")
     parser.add_argument("--out", default=None, help="results folder (default ~/sb3_mpqdpg_results/<name>)")
     parser.add_argument("--address", default=None, help="address of an existing Ray cluster ('auto' to find it)")
     parser.add_argument("--num-cpus", type=int, default=None, help="runs at once on this machine (default: cores)")
     parser.add_argument("--executor", choices=["ray", "serial"], default="ray", help="'serial': no Ray, one run after the other")
     parser.add_argument("--figures", default=None, help="where report writes its figures (default OUT/figures)")
+    parser.add_argument("--variant", default=None, help="export: the variant whose best agent to write")
+    parser.add_argument("--trajectory", default=None, help="export: RT1 or RT2")
+    parser.add_argument("--to", default="trained_agents", help="export: the agents folder (default trained_agents)")
     args = parser.parse_args(argv)
+    if args.command == "export" and (args.variant is None or args.trajectory is None):
+        parser.error("export needs --variant and --trajectory")
     try:
         spec = load_spec(args.spec)
     except ValueError as exc:
@@ -40,6 +50,12 @@ def main(argv: list[str] | None = None) -> None:
     if args.command == "run":
         results = run_spec(spec, out, address=args.address, num_cpus=args.num_cpus, executor=args.executor)
         print(f"{len(results)} of {len(spec.runs())} runs finished; results in {out}")
+    elif args.command == "export":
+        try:
+            path = export_agent(spec, out, args.variant, args.trajectory, args.to)
+        except ValueError as exc:
+            parser.error(str(exc))
+        print(f"wrote {path} ({path.stat().st_size / 1e6:.1f} MB); source: {path.parent / 'source.yml'}")
     else:
         print(report(spec, out, Path(args.figures) if args.figures else None))
 

@@ -7,7 +7,8 @@ Each run writes into its folder ``OUT/<trajectory>/<variant>/seed_<k>/``:
 - ``eval.csv``: every ``eval_every`` episodes, the deterministic policy (no noise) from
   ``eval_episodes`` fixed starts (RT1: the paper's fixed start first): mean total reward and RMS error;
 - ``checkpoint/``: model, replay buffer and ``state.json``, every ``checkpoint_every`` episodes;
-- ``best_eval.npz``: the best evaluation episode's path (for the trajectory figure);
+- ``best_eval.npz``: the best evaluation episode's path (for the trajectory figure), and
+  ``best_model.zip``: the model (no replay buffer) as it was at that evaluation;
 - ``tensorboard/``, ``model.zip`` and ``done.json`` at the end.
 
 A second ``run`` skips runs with ``done.json`` and resumes the others from their last checkpoint,
@@ -167,6 +168,7 @@ def run_one(cfg: RunConfig, out: str | Path) -> dict[str, Any]:
             if reward > self.best:
                 self.best = reward
                 first = records[0]
+                self.model.save(folder / "best_model.zip")
                 np.savez(best_file, eval_reward=reward, episode=episode, state=first.state, reference=first.reference, t=first.t)
 
     remaining = cfg.episodes * steps_per_episode - model.num_timesteps

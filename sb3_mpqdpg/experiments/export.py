@@ -1,0 +1,100 @@
+"""Export the best agent of an experiment to ``trained_agents/`` in rl_zoo3's layout.
+
+    python -m sb3_mpqdpg.experiments export experiments/pilot.yml --variant mpqdpg-n2 --trajectory RT1
+
+Among the runs of ``variant`` on ``trajectory`` (every seed), the one whose deterministic evaluation
+scored best (``best_eval.npz``) gives its model as it was at that evaluation (``best_model.zip``).
+It is written, with the optimizer moments dropped and a one-transition replay buffer (an agent to
+replay and evaluate; ``MPQDPG.load`` still works), to::
+
+    trained_agents/<algo>/<env_id>_1/<env_id>.zip          # MPQDPG.load / the zoo's enjoy / evaluate
+    trained_agents/<algo>/<env_id>_1/<env_id>/config.yml   # what the zoo's enjoy reads
+    trained_agents/<algo>/<env_id>_1/<env_id>/args.yml     #   (env_kwargs of the run)
+    trained_agents/<algo>/<env_id>_1/source.yml            # which run, which episode, its evaluation
+
+so that ``python -m sb3_mpqdpg.zoo enjoy --algo <algo> --env <env_id> -f trained_agents --exp-id 1``
+replays it, as rl-baselines3-zoo's ``rl-trained-agents``.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from sb3_mpqdpg.experiments.spec import RunConfig, Spec
+
+
+def agent_folder(to: str | Path, algo: str, env_id: str) -> Path:
+    """Where ``export_agent`` writes (and the demo's replay reads) one agent."""
+    return Path(to) / algo / f"{env_id}_1"
+
+
+def best_run(spec: Spec, out: Path, variant: str, trajectory: str) -> tuple[RunConfig, dict[str, Any]]:
+    """The run of ``variant`` on ``trajectory`` with the best deterministic evaluation so far."""
+    if variant not in spec.variants:
+        raise ValueError(f"variant {variant!r} is not in spec {spec.name!r} (it has {sorted(spec.variants)})")
+    cfgs = [c for c in spec.runs() if c.variant == variant and c.trajectory == trajectory]
+    if not cfgs:
+        raise ValueError(f"spec {spec.name!r} does not run {variant!r} on trajectory {trajectory!r}")
+    best: tuple[RunConfig, dict[str, Any]] | None = None
+    for cfg in cfgs:
+        folder = cfg.folder(out)
+        if not ((folder / "best_eval.npz").exists() and (folder / "best_model.zip").exists()):
+            continue
+        with np.load(folder / "best_eval.npz") as data:
+            info = {"eval_reward": float(data["eval_reward"]), "episode": int(data["episode"])}
+        if best is None or info["eval_reward"] > best[1]["eval_reward"]:
+            best = (cfg, info)
+    if best is None:
+        raise ValueError(f"no run of {variant!r} on {trajectory} in {out} has a best_model.zip yet")
+    return best
+
+
+def _drop_optimizer_state(model) -> None:
+    """Empty every optimizer's moments (what a replayed agent does not need: MBs per network)."""
+    names, _ = model._get_torch_save_params()
+    for name in names:
+        obj = model
+        for attr in name.split("."):
+            obj = getattr(obj, attr)
+        if hasattr(obj, "state") and hasattr(obj, "param_groups"):
+            obj.state.clear()
+
+
+def export_agent(spec: Spec, out: str | Path, variant: str, trajectory: str, to: str | Path = "trained_agents") -> Path:
+    """Write the best agent of ``variant`` on ``trajectory`` (see the module docstring); return its zip."""
+    from sb3_mpqdpg.experiments.runner import _algo_class
+
+    out = Path(out)
+    cfg, info = best_run(spec, out, variant, trajectory)
+    model = _algo_class(cfg.algo).load(cfg.folder(out) / "best_model.zip", device="cpu", buffer_size=1)
+    _drop_optimizer_state(model)
+    folder = agent_folder(to, cfg.algo, cfg.env_id)
+    (folder / cfg.env_id).mkdir(parents=True, exist_ok=True)
+    path = folder / f"{cfg.env_id}.zip"
+    model.save(path)
+    (folder / cfg.env_id / "config.yml").write_text(yaml.safe_dump({"normalize": False}))
+    (folder / cfg.env_id / "args.yml").write_text(yaml.safe_dump({"env_kwargs": cfg.env_kwargs or None}))
+    state_file = cfg.folder(out) / "checkpoint" / "state.json"
+    state = json.loads(state_file.read_text()) if state_file.exists() else {}
+    source = {
+        "spec": spec.name,
+        "variant": variant,
+        "algo": cfg.algo,
+        "conf": Path(cfg.conf).name,
+        "hyperparams": cfg.hyperparams,
+        "reward_scale": cfg.reward_scale,
+        "trajectory": trajectory,
+        "seed": cfg.seed,
+        "episode": info["episode"],
+        "timesteps": int(model.num_timesteps),
+        "eval_reward": info["eval_reward"],
+        "eval_episodes": cfg.eval_episodes,
+        "run_episodes_so_far": state.get("episodes"),
+    }
+    (folder / "source.yml").write_text(yaml.safe_dump(source, sort_keys=False))
+    return path
