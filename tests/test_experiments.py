@@ -241,3 +241,16 @@ def test_the_best_agent_exports_loads_and_replays(tmp_path, capsys):
         demo.main(["--replay", "--trajectory", "RT2", "--agents", str(agents), "--out", str(tmp_path / "demo")])
     with pytest.raises(ValueError, match="not in spec"):
         export_agent(spec, out, "td3", "RT1", agents)
+
+
+def test_trend_ratio_reads_flat_improving_and_worse_curves():
+    from sb3_mpqdpg.experiments.report import trend_ratio, trend_word
+
+    # 10 episodes: fifths of 2; cost medians of episodes 7-8 and 9-10
+    improving = -np.array([100, 90, 80, 70, 60, 50, 40, 40, 20, 20.0])
+    assert trend_ratio(improving) == pytest.approx(20 / 40) and trend_word(trend_ratio(improving)) == "still improving"
+    flat = -np.array([900, 500, 300, 200, 110, 100, 100, 90, 95, 105.0])
+    assert trend_ratio(flat) == pytest.approx(100 / 95) and trend_word(trend_ratio(flat)) == "flattened"
+    worse = -np.array([5, 5, 5, 5, 5, 5, 10, 10, 30, 30.0])
+    assert trend_word(trend_ratio(worse)) == "getting worse"
+    assert trend_ratio(-np.ones(4)) is None and trend_word(None) == "too short"

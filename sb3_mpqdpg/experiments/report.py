@@ -4,6 +4,12 @@ Definitions (Section V-A): R is, per episode, the total reward averaged over the
 R_best = max R; R_av and STD-DEV_R are the mean and the (population) standard deviation of R over
 the last two-thirds of the episodes (the paper's [500, 1500] of 1500: here episodes E/3 + 1 .. E);
 IR_n = 1 - R_av(n) / R_av(baseline). Seeds are cut to the episodes they all have.
+
+Whether a curve has flattened (ours; the paper shows it only by its figures): the median cost
+(-R) of the last fifth of the episodes over the median cost of the fifth before it
+(``trend_ratio``), for the training totals R and for the seed-averaged deterministic evaluations.
+A ratio between 0.8 and 1.25 (FLAT_BAND) reads as flattened, below 0.8 as still improving, above
+1.25 as getting worse.
 """
 
 from __future__ import annotations
@@ -23,6 +29,28 @@ PAPER_TABLE_I = {
     "RT2": {"DDPG": (-281.91, -15746.1, 44999.9, None), 2: (-187.93, -601.33, 2795.5, 0.96), 3: (-141.47, -244.21, 166.30, 0.98),
             4: (-137.52, -267.49, 70.09, 0.98), 5: (-117.95, -243.04, 88.51, 0.99), 6: (-101.56, -274.83, 81.25, 0.98)},
 }  # fmt: skip
+
+
+#: trend_ratio values read as "flattened"
+FLAT_BAND = (0.8, 1.25)
+
+
+def trend_ratio(rewards: np.ndarray, fraction: float = 0.2) -> float | None:
+    """Median cost of the last ``fraction`` of ``rewards`` over that of the ``fraction`` before it."""
+    rewards = np.asarray(rewards, dtype=np.float64)
+    k = int(len(rewards) * fraction)
+    if k < 1:
+        return None
+    last, before = np.median(-rewards[-k:]), np.median(-rewards[-2 * k : -k])
+    return float(last / before) if before != 0 else None
+
+
+def trend_word(ratio: float | None) -> str:
+    if ratio is None:
+        return "too short"
+    if ratio < FLAT_BAND[0]:
+        return "still improving"
+    return "flattened" if ratio <= FLAT_BAND[1] else "getting worse"
 
 
 def read_rewards(folder: Path) -> np.ndarray:
@@ -89,6 +117,31 @@ def table_rows(spec: Spec, out: Path) -> tuple[dict[tuple[str, str], Row], list[
         per_seed = np.stack([s[:n] for s in series])
         rows[key] = Row(key[1], key[0], len(series), n, per_seed.mean(axis=0), per_seed)
     return rows, missing
+
+
+def eval_curve(spec: Spec, out: Path, trajectory: str, variant: str) -> tuple[np.ndarray, np.ndarray]:
+    """Evaluation episodes all seeds have reached, and the seed-averaged evaluation reward there."""
+    curves = [read_eval(c.folder(out)) for c in spec.runs() if c.trajectory == trajectory and c.variant == variant]
+    curves = [c for c in curves if len(c[0])]
+    if not curves:
+        return np.zeros(0), np.zeros(0)
+    n = min(len(c[0]) for c in curves)
+    return curves[0][0][:n], np.mean([c[1][:n] for c in curves], axis=0)
+
+
+def flattening_table(spec: Spec, out: Path) -> str:
+    """Per trajectory and variant: has the training curve, and the evaluation curve, flattened?"""
+    rows, _ = table_rows(spec, out)
+    lines = [f"Flattening (median cost of the last fifth over the fifth before; {FLAT_BAND[0]}-{FLAT_BAND[1]} reads as flat):", "",
+             "| trajectory | variant | episodes | training R: ratio | reading | evaluations | eval: ratio | reading |",
+             "|---|---|---|---|---|---|---|---|"]  # fmt: skip
+    for (trajectory, variant), row in rows.items():
+        episodes, evals = eval_curve(spec, out, trajectory, variant)
+        r_train, r_eval = trend_ratio(row.R), trend_ratio(evals)
+        fmt = lambda r: "-" if r is None else f"{r:.2f}"  # noqa: E731
+        lines.append(f"| {trajectory} | {variant} | {row.episodes} | {fmt(r_train)} | {trend_word(r_train)} | {len(evals)} | "
+                     f"{fmt(r_eval)} | {trend_word(r_eval)} |")  # fmt: skip
+    return "\n".join(lines) + "\n"
 
 
 def improvement_rate(row: Row, baseline: Row | None) -> float | None:
@@ -230,6 +283,7 @@ def figures(spec: Spec, out: Path, folder: Path) -> list[Path]:
 
 def report(spec: Spec, out: Path, figures_folder: Path | None = None) -> str:
     text = f"# {spec.name}: {spec.episodes} episodes, seeds {spec.seeds}\n\n" + markdown_table(spec, out)
+    text += "\n" + flattening_table(spec, out)
     paths = figures(spec, out, figures_folder or (out / "figures"))
     text += "\nFigures:\n\n" + "\n".join(f"- {p}" for p in paths) + "\n"
     (out / "report.md").write_text(text)
