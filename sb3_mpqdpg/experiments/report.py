@@ -105,7 +105,7 @@ def table_rows(spec: Spec, out: Path) -> tuple[dict[tuple[str, str], Row], list[
     for key, cfgs in groups.items():
         series = []
         for cfg in cfgs:
-            rewards = read_rewards(cfg.folder(out))
+            rewards = read_rewards(cfg.folder(out))[: cfg.episodes]  # a run may have gone on under a longer spec
             done = (cfg.folder(out) / "done.json").exists()
             if len(rewards) < cfg.episodes or not done:
                 missing.append(f"{cfg.trajectory}/{cfg.variant}/seed_{cfg.seed}: {len(rewards)} of {cfg.episodes} episodes")
@@ -122,6 +122,7 @@ def table_rows(spec: Spec, out: Path) -> tuple[dict[tuple[str, str], Row], list[
 def eval_curve(spec: Spec, out: Path, trajectory: str, variant: str) -> tuple[np.ndarray, np.ndarray]:
     """Evaluation episodes all seeds have reached, and the seed-averaged evaluation reward there."""
     curves = [read_eval(c.folder(out)) for c in spec.runs() if c.trajectory == trajectory and c.variant == variant]
+    curves = [(e[e <= spec.episodes], r[e <= spec.episodes]) for e, r in curves]
     curves = [c for c in curves if len(c[0])]
     if not curves:
         return np.zeros(0), np.zeros(0)
