@@ -15,6 +15,7 @@ import yaml
 
 from sb3_mpqdpg.experiments import load_spec, markdown_table, report, run_spec, table_rows
 from sb3_mpqdpg.experiments.report import PAPER_TABLE_I
+from sb3_mpqdpg.experiments.runner import episodes_written
 
 REPO = Path(__file__).resolve().parents[1]
 SMALL = "{policy_kwargs: {net_arch: [8, 8]}, learning_starts: 30}"
@@ -56,6 +57,7 @@ def test_tiny_spec_runs_through_ray(tmp_path):
     finally:
         ray.shutdown()
     assert len(results) == 4 and all(r["episodes"] == 3 for r in results)
+    assert episodes_written(spec.runs(), out) == 12  # what the progress display counts
     for cfg in spec.runs():
         folder = cfg.folder(out)
         rows = read_rows(folder / "episodes.csv")

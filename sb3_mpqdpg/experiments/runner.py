@@ -184,10 +184,22 @@ def run_one(cfg: RunConfig, out: str | Path) -> dict[str, Any]:
     return summary
 
 
+def episodes_written(runs: list[RunConfig], out: Path) -> int:
+    """Training episodes the runs' CSVs hold so far (for the progress display)."""
+    count = 0
+    for cfg in runs:
+        path = cfg.folder(out) / "episodes.csv"
+        if path.exists():
+            with open(path, newline="") as f:
+                count += max(0, sum(1 for _ in f) - 1)
+    return count
+
+
 def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: int | None = None,
              executor: str = "ray") -> list[dict[str, Any]]:  # fmt: skip
     """Run every run of ``spec`` not finished yet: on Ray (local by default, ``address`` for a cluster)
-    or one after the other in this process (``executor="serial"``). A progress bar shows runs done and running."""
+    or one after the other in this process (``executor="serial"``). A progress bar shows runs done and
+    running, and the training episodes written over all the spec's episodes."""
     from tqdm import tqdm
 
     out = Path(out)
@@ -214,8 +226,9 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
             ray.init(num_cpus=num_cpus or os.cpu_count(), include_dashboard=False, log_to_driver=False)
     remote = ray.remote(num_cpus=1, max_retries=0)(run_one)
     pending = {remote.remote(cfg, str(out.resolve())): cfg for cfg in todo}
+    total_episodes = sum(cfg.episodes for cfg in runs)
     while pending:
-        bar.set_postfix(running=len(pending))
+        bar.set_postfix(running=len(pending), episodes=f"{episodes_written(runs, out)}/{total_episodes}")
         ready, _ = ray.wait(list(pending), num_returns=1, timeout=5.0)
         for ref in ready:
             pending.pop(ref)
