@@ -150,6 +150,20 @@ def test_a_killed_run_resumes_from_its_checkpoint(tmp_path):
     assert float(rows[-1]["wall_time"]) >= float(before[-1]["wall_time"])
 
 
+def test_a_finished_run_is_extended_when_the_spec_asks_for_more_episodes(tmp_path):
+    out = tmp_path / "out"
+    spec = load_spec(write_spec(tmp_path, name="extend", episodes=3, seeds="[0]", extra_variant=False, checkpoint_every=2))
+    (cfg,) = spec.runs()
+    run_spec(spec, out, executor="serial")
+    first = read_rows(cfg.folder(out) / "episodes.csv")
+    assert len(first) == 3 and run_spec(spec, out, executor="serial")[0]["episodes"] == 3  # finished: skipped
+    longer = load_spec(write_spec(tmp_path, name="extend", episodes=5, seeds="[0]", extra_variant=False, checkpoint_every=2))
+    (result,) = run_spec(longer, out, executor="serial")
+    rows = read_rows(cfg.folder(out) / "episodes.csv")
+    assert result["episodes"] == 5 and result["resumes"] == 1
+    assert rows[:3] == first and [int(r["timesteps"]) for r in rows] == [50 * i for i in range(1, 6)]
+
+
 @pytest.mark.parametrize(
     "text, message",
     [

@@ -12,7 +12,8 @@ Each run writes into its folder ``OUT/<trajectory>/<variant>/seed_<k>/``:
 - ``tensorboard/``, ``model.zip`` and ``done.json`` at the end.
 
 A second ``run`` skips runs with ``done.json`` and resumes the others from their last checkpoint,
-dropping CSV rows written after it. (A resumed run continues from the checkpoint's model, optimizer,
+dropping CSV rows written after it. A finished run keeps its final checkpoint, so raising the spec's
+``episodes`` extends it (a curve that has not flattened yet goes on where it stopped). (A resumed run continues from the checkpoint's model, optimizer,
 replay buffer and noise state; its random streams restart from a seed derived from the episode, so it
 is not bit-identical to an uninterrupted run.)
 """
@@ -75,6 +76,15 @@ def eval_starts(cfg: RunConfig) -> list[dict | int]:
     return starts
 
 
+def is_finished(cfg: RunConfig, out: str | Path) -> bool:
+    """Has the run written ``done.json`` for ``cfg.episodes`` (or more, or with no checkpoint to extend)?"""
+    folder = cfg.folder(Path(out))
+    if not (folder / "done.json").exists():
+        return False
+    episodes = json.loads((folder / "done.json").read_text())["episodes"]
+    return episodes >= cfg.episodes or not (folder / "checkpoint" / "state.json").exists()
+
+
 def run_one(cfg: RunConfig, out: str | Path) -> dict[str, Any]:
     """Train one run to ``cfg.episodes`` episodes, resuming from its checkpoint if there is one."""
     import gymnasium as gym
@@ -90,8 +100,9 @@ def run_one(cfg: RunConfig, out: str | Path) -> dict[str, Any]:
     folder = cfg.folder(Path(out))
     folder.mkdir(parents=True, exist_ok=True)
     done_file = folder / "done.json"
-    if done_file.exists():
+    if is_finished(cfg, out):
         return json.loads(done_file.read_text())
+    done_file.unlink(missing_ok=True)  # the spec may ask for more episodes: go on from the final checkpoint
     th.set_num_threads(1)
     ckpt = folder / "checkpoint"
     ckpt.mkdir(exist_ok=True)
@@ -152,7 +163,7 @@ def run_one(cfg: RunConfig, out: str | Path) -> dict[str, Any]:
                 return
             if episode % cfg.eval_every == 0 or episode == cfg.episodes:
                 self._evaluate(episode)
-            if episode % cfg.checkpoint_every == 0 and episode < cfg.episodes:
+            if episode % cfg.checkpoint_every == 0 or episode == cfg.episodes:  # the last: a run can be extended
                 state["wall_time"] = time.perf_counter() - self.started
                 self.model.save(ckpt / "model.zip")
                 self.model.save_replay_buffer(ckpt / "replay_buffer.pkl")
@@ -205,7 +216,7 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     runs = spec.runs()
-    todo = [r for r in runs if not (r.folder(out) / "done.json").exists()]
+    todo = [r for r in runs if not is_finished(r, out)]
     results = [json.loads((r.folder(out) / "done.json").read_text()) for r in runs if r not in todo]
     bar = tqdm(total=len(runs), initial=len(results), unit="run", desc=f"{spec.name}")
     if executor == "serial":
