@@ -2,6 +2,7 @@
 
     python -m sb3_mpqdpg.experiments run experiments/publish.yml            # on this machine, one run per core
     python -m sb3_mpqdpg.experiments run experiments/publish.yml --address auto   # on an existing Ray cluster
+    python -m sb3_mpqdpg.experiments run experiments/publish.yml --only 'RT2/*/seed_0'   # a part first
     python -m sb3_mpqdpg.experiments report experiments/publish.yml
     python -m sb3_mpqdpg.experiments export experiments/publish.yml --variant mpqdpg-n4 --trajectory RT1
 
@@ -36,6 +37,8 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--num-cpus", type=int, default=None, help="runs at once on this machine (default: cores)")
     parser.add_argument("--executor", choices=["ray", "serial"], default="ray", help="'serial': no Ray, one run after the other")
     parser.add_argument("--figures", default=None, help="where report writes its figures (default OUT/figures)")
+    parser.add_argument("--only", action="append", default=None, metavar="PATTERN",
+                        help="run: only the runs named like PATTERN (TRAJECTORY/VARIANT/seed_K, shell wildcards; repeatable)")
     parser.add_argument("--variant", default=None, help="export: the variant whose best agent to write")
     parser.add_argument("--trajectory", default=None, help="export: RT1 or RT2")
     parser.add_argument("--to", default="trained_agents", help="export: the agents folder (default trained_agents)")
@@ -48,8 +51,11 @@ def main(argv: list[str] | None = None) -> None:
         parser.error(str(exc))
     out = Path(args.out) if args.out else default_out(spec.name)
     if args.command == "run":
-        results = run_spec(spec, out, address=args.address, num_cpus=args.num_cpus, executor=args.executor)
-        print(f"{len(results)} of {len(spec.runs())} runs finished; results in {out}")
+        try:
+            results = run_spec(spec, out, address=args.address, num_cpus=args.num_cpus, executor=args.executor, only=args.only)
+        except ValueError as exc:
+            parser.error(str(exc))
+        print(f"{len(results)} runs finished ({len(spec.runs())} in the spec); results in {out}")
     elif args.command == "export":
         try:
             path = export_agent(spec, out, args.variant, args.trajectory, args.to)

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import copy
 import csv
+import fnmatch
 import json
 import math
 import os
@@ -206,22 +207,39 @@ def episodes_written(runs: list[RunConfig], out: Path) -> int:
     return count
 
 
+def run_name(cfg: RunConfig) -> str:
+    """``<trajectory>/<variant>/seed_<k>``: the run's folder under OUT, and what ``only`` matches."""
+    return f"{cfg.trajectory}/{cfg.variant}/seed_{cfg.seed}"
+
+
+def select_runs(spec: Spec, only: list[str] | None = None) -> list[RunConfig]:
+    """The spec's runs, or those whose name matches one of the shell patterns ``only`` (in the spec's order)."""
+    runs = spec.runs()
+    if not only:
+        return runs
+    chosen = [r for r in runs if any(fnmatch.fnmatchcase(run_name(r), pattern) for pattern in only)]
+    if not chosen:
+        raise ValueError(f"only={only!r} matches none of the runs of {spec.name!r} (e.g. {run_name(runs[0])!r})")
+    return chosen
+
+
 def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: int | None = None,
-             executor: str = "ray") -> list[dict[str, Any]]:  # fmt: skip
+             executor: str = "ray", only: list[str] | None = None) -> list[dict[str, Any]]:  # fmt: skip
     """Run every run of ``spec`` not finished yet: on Ray (local by default, ``address`` for a cluster)
     or one after the other in this process (``executor="serial"``). A progress bar shows runs done and
-    running, and the training episodes written over all the spec's episodes."""
+    running, and the training episodes written over all the spec's episodes. ``only`` (shell patterns
+    such as ``"RT2/*/seed_0"``) runs a part of the spec first; the report always covers the whole spec."""
     from tqdm import tqdm
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    runs = spec.runs()
+    runs = select_runs(spec, only)
     todo = [r for r in runs if not is_finished(r, out)]
     results = [json.loads((r.folder(out) / "done.json").read_text()) for r in runs if r not in todo]
     bar = tqdm(total=len(runs), initial=len(results), unit="run", desc=f"{spec.name}")
     if executor == "serial":
         for cfg in todo:
-            bar.set_postfix(running=f"{cfg.trajectory}/{cfg.variant}/seed_{cfg.seed}")
+            bar.set_postfix(running=run_name(cfg))
             results.append(run_one(cfg, out))
             bar.update(1)
         bar.close()
