@@ -5,7 +5,7 @@
 
 A CONTROLLER is a classical controller's name (``los-pid``, ``pidnn``, ``rbf-nn``, ``nmpc``) or a saved
 SB3 model (``path.zip``, loaded as MPQDPG; ``ddpg:path.zip``, ``td3:path.zip``, ``ddpg_paper:path.zip``
-for the others). Episode i starts from ``reset(seed=SEED + i)`` (the paper's random starts), or from
+for the others; ``LABEL=path.zip`` names it in the table and figure). Episode i starts from ``reset(seed=SEED + i)`` (the paper's random starts), or from
 a fixed state with ``--start paper`` (eta = [16, -1, pi/3], phi = [1, 0.1, 0]) or
 ``--start x,y,psi,u,v,r``. ``--ts`` changes the control period (the episode stays 100 s long).
 
@@ -49,6 +49,9 @@ def load_model(spec: str) -> Any:
 
 
 def build(spec: str, env: gym.Env) -> tuple[str, Any]:
+    if "=" in spec:  # LABEL=[algo:]path.zip names a saved model in the tables and figures
+        label, _, path = spec.partition("=")
+        return label, build(path, env)[1]
     if spec in CONTROLLERS:
         return spec, make_controller(spec, env)
     if spec.endswith(".zip") or ":" in spec or Path(spec + ".zip").exists():

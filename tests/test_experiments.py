@@ -247,7 +247,8 @@ def test_the_best_agent_exports_loads_and_replays(tmp_path, capsys):
     np.testing.assert_array_equal(agent.predict(obs, deterministic=True)[0], best.predict(obs, deterministic=True)[0])
     assert path.stat().st_size < best_path.stat().st_size
     # replayable with the evaluation CLI, the zoo's enjoy (env_kwargs from args.yml) and the demo
-    evaluate.main([str(path), "--env", "RemusTracking-RT1-v0", "--episodes", "1", "--out", str(tmp_path / "eval")])
+    evaluate.main([f"mpq-agent={path}", "--env", "RemusTracking-RT1-v0", "--episodes", "1", "--out", str(tmp_path / "eval")])
+    assert "mpq-agent" in capsys.readouterr().out
     zoo(["enjoy", "--algo", "mpqdpg", "--env", "RemusTracking-RT1-v0", "-f", str(agents), "--exp-id", "1",
          "--no-render", "-n", "60"])  # fmt: skip
     summary = demo.main(["--replay", "--agents", str(agents), "--out", str(tmp_path / "demo")])

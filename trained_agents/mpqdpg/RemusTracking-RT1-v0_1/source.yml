@@ -1,0 +1,15 @@
+spec: publish
+variant: mpqdpg-n2
+algo: mpqdpg
+conf: mpqdpg.yml
+hyperparams:
+  n_actors: 2
+  n_critics: 2
+reward_scale: 1.0
+trajectory: RT1
+seed: 0
+episode: 880
+timesteps: 880000
+eval_reward: -23701.829478522486
+eval_episodes: 3
+run_episodes_so_far: 1020
