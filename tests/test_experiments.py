@@ -263,14 +263,14 @@ def test_the_best_agent_exports_loads_and_replays(tmp_path, capsys):
 def test_trend_ratio_reads_flat_improving_and_worse_curves():
     from sb3_mpqdpg.experiments.report import trend_ratio, trend_word
 
-    # 10 episodes: fifths of 2; cost medians of episodes 7-8 and 9-10
-    improving = -np.array([100, 90, 80, 70, 60, 50, 40, 40, 20, 20.0])
+    # 100 episodes (each value 10 times): fifths of 20; cost medians of episodes 61-80 and 81-100
+    improving = -np.repeat([100, 90, 80, 70, 60, 50, 40, 40, 20, 20.0], 10)
     assert trend_ratio(improving) == pytest.approx(20 / 40) and trend_word(trend_ratio(improving)) == "still improving"
-    flat = -np.array([900, 500, 300, 200, 110, 100, 100, 90, 95, 105.0])
+    flat = -np.repeat([900, 500, 300, 200, 110, 100, 100, 90, 95, 105.0], 10)
     assert trend_ratio(flat) == pytest.approx(100 / 95) and trend_word(trend_ratio(flat)) == "flattened"
-    worse = -np.array([5, 5, 5, 5, 5, 5, 10, 10, 30, 30.0])
+    worse = -np.repeat([5, 5, 5, 5, 5, 5, 10, 10, 30, 30.0], 10)
     assert trend_word(trend_ratio(worse)) == "getting worse"
-    assert trend_ratio(-np.ones(4)) is None and trend_word(None) == "too short"
+    assert trend_ratio(-np.ones(49)) is None and trend_ratio(-np.ones(50)) == 1.0 and trend_word(None) == "too short"
 
 
 def test_only_selects_runs_by_name(tmp_path):

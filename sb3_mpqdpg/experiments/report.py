@@ -9,7 +9,8 @@ Whether a curve has flattened (ours; the paper shows it only by its figures): th
 (-R) of the last fifth of the episodes over the median cost of the fifth before it
 (``trend_ratio``), for the training totals R and for the seed-averaged deterministic evaluations.
 A ratio between 0.8 and 1.25 (FLAT_BAND) reads as flattened, below 0.8 as still improving, above
-1.25 as getting worse.
+1.25 as getting worse; with fewer than 10 values in a fifth (50 episodes, or 50 evaluations) the
+curve is "too short" to read.
 """
 
 from __future__ import annotations
@@ -35,11 +36,12 @@ PAPER_TABLE_I = {
 FLAT_BAND = (0.8, 1.25)
 
 
-def trend_ratio(rewards: np.ndarray, fraction: float = 0.2) -> float | None:
-    """Median cost of the last ``fraction`` of ``rewards`` over that of the ``fraction`` before it."""
+def trend_ratio(rewards: np.ndarray, fraction: float = 0.2, min_points: int = 10) -> float | None:
+    """Median cost of the last ``fraction`` of ``rewards`` over that of the ``fraction`` before it
+    (None when a fraction holds fewer than ``min_points`` values: too short to read)."""
     rewards = np.asarray(rewards, dtype=np.float64)
     k = int(len(rewards) * fraction)
-    if k < 1:
+    if k < max(1, min_points):
         return None
     last, before = np.median(-rewards[-k:]), np.median(-rewards[-2 * k : -k])
     return float(last / before) if before != 0 else None
