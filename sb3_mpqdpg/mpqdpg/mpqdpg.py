@@ -22,6 +22,8 @@ CRITIC_SELECTIONS = ("eabe", "random")
 
 #: The paper's training budget: 1500 episodes of 1000 steps (Section V).
 PAPER_TOTAL_TIMESTEPS = 1_500_000
+#: |tanh output| above which ``train/actor_saturation`` counts an action component as saturated (ours)
+SATURATION_LEVEL = 0.99
 
 
 def ornstein_uhlenbeck_noise(action_dim: int, sigma: float = 0.32, theta: float = 0.15, dt: float = 1.0) -> ActionNoise:
@@ -240,7 +242,7 @@ class MPQDPG(OffPolicyAlgorithm):
         self.logger.record("train/learning_rate", critic_lr)
         self.logger.record("train/actor_learning_rate", actor_lr)
 
-        critic_losses, actor_losses, q_means, eabes = [], [], [], []
+        critic_losses, actor_losses, q_means, eabes, saturated = [], [], [], [], []
         for _ in range(gradient_steps):
             self._n_updates += 1
             replay_data = self.replay_buffer.sample(batch_size, env=self._vec_normalize_env)  # type: ignore[union-attr]
@@ -258,7 +260,8 @@ class MPQDPG(OffPolicyAlgorithm):
             a = int(np.random.randint(self.n_actors))
             actor = self.actor.members[a]
             obs = mpq.features
-            actor_loss = -self.critic.members[c](obs, actor(obs)).mean()
+            policy_actions = actor(obs)
+            actor_loss = -self.critic.members[c](obs, policy_actions).mean()
             params = list(actor.parameters())
             grads = th.autograd.grad(actor_loss, params)  # the critic's weight gradients are not needed
             for param, grad in zip(params, grads):
@@ -271,12 +274,15 @@ class MPQDPG(OffPolicyAlgorithm):
             actor_losses.append(actor_loss.item())
             q_means.append(mpq.current_q[c].mean().item())
             eabes.append(mpq.eabe.cpu().numpy())
+            # tanh outputs at their bound have no gradient: a saturated actor does not come back
+            saturated.append((policy_actions.detach().abs() > SATURATION_LEVEL).float().mean().item())
 
         eabe = np.mean(eabes, axis=0)
         self.logger.record("train/n_updates", self._n_updates)
         self.logger.record("train/critic_loss", np.mean(critic_losses))
         self.logger.record("train/actor_loss", np.mean(actor_losses))
         self.logger.record("train/q_mean", np.mean(q_means))
+        self.logger.record("train/actor_saturation", np.mean(saturated))
         self.logger.record("train/eabe_max", float(eabe.max()))
         self.logger.record("train/eabe_mean", float(eabe.mean()))
         self.logger.record("train/critic_index", c)
