@@ -8,7 +8,7 @@ from gymnasium.envs.registration import register, registry
 
 from envs.remus import MAX_RUDDER, MAX_THRUST, RemusCoefficients, integrate, saturate, state_derivative
 from envs.remus_tracking import RemusTrackingEnv
-from envs.trajectories import PAPER_FIXED_START, PAPER_TASKS, InitialStateRanges, rt1, rt2
+from envs.trajectories import FIXED_STARTS, PAPER_FIXED_START, PAPER_TASKS, InitialStateRanges, rt1, rt2
 
 ENV_IDS = ("RemusTracking-v0", "RemusTracking-RT1-v0", "RemusTracking-RT2-v0")
 
@@ -20,6 +20,7 @@ __all__ = [
     "ENV_IDS",
     "MAX_RUDDER",
     "MAX_THRUST",
+    "FIXED_STARTS",
     "PAPER_FIXED_START",
     "PAPER_TASKS",
     "InitialStateRanges",

@@ -71,6 +71,10 @@ class TrackingTask:
 #: ``reset(options=...)`` takes it.
 PAPER_FIXED_START = {"eta": [16.0, -1.0, math.pi / 3], "phi": [1.0, 0.1, 0.0]}
 
+#: One fixed start per task for replays and demos: RT1 the paper's; RT2 the centre of the paper's
+#: start region (ours: the paper gives no fixed start for RT2).
+FIXED_STARTS = {"RT1": PAPER_FIXED_START, "RT2": {"eta": [-40.0, 0.0, math.pi / 2], "phi": [1.25, 0.0, 0.0]}}
+
 #: The paper's two tasks (Section V). Start regions: ([14, 16], [-1, 1]) for RT1 and
 #: ([-41, -39], [-1, 1]) for RT2.
 PAPER_TASKS: dict[str, TrackingTask] = {

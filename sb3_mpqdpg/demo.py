@@ -23,7 +23,6 @@ The default budget (150 000 steps, 150 episodes) takes about 15 minutes on one C
 from __future__ import annotations
 
 import argparse
-import math
 import time
 from pathlib import Path
 
@@ -32,15 +31,10 @@ import torch as th
 from stable_baselines3.common.callbacks import CheckpointCallback
 
 import sb3_mpqdpg  # noqa: F401  (registers the env ids)
-from envs.trajectories import PAPER_FIXED_START
+from envs.trajectories import FIXED_STARTS
 from sb3_mpqdpg import MPQDPG
 from sb3_mpqdpg.evaluation import plot_episodes, run_episode
 
-#: Evaluation starts: the paper's fixed start for RT1 (Section V-B); the centre of RT2's start region.
-FIXED_STARTS = {
-    "RT1": PAPER_FIXED_START,
-    "RT2": {"eta": [-40.0, 0.0, math.pi / 2], "phi": [1.25, 0.0, 0.0]},
-}
 
 
 def parse_args(argv=None) -> argparse.Namespace:
@@ -67,9 +61,10 @@ def parse_args(argv=None) -> argparse.Namespace:
     return args
 
 
-def evaluate_and_plot(model, env_id: str, trajectory: str, seed: int, label: str, figure_path: Path, title: str):
+def evaluate_and_plot(model, env_id: str, trajectory: str, seed: int, label: str, figure_path: Path, title: str,
+                      env_kwargs: dict | None = None):  # fmt: skip
     """One deterministic episode from the trajectory's fixed start: print the figures, draw the panels."""
-    record = run_episode(model, gym.make(env_id), seed=seed, options=FIXED_STARTS[trajectory])
+    record = run_episode(model, gym.make(env_id, **(env_kwargs or {})), seed=seed, options=FIXED_STARTS[trajectory])
     figure = plot_episodes({label: record}, figure_path, title=title)
     print(f"evaluation episode from the fixed start: total reward {record.total_reward:.1f}, "
           f"RMS tracking error {record.rms_error:.2f} m, max {record.max_error:.2f} m"
@@ -92,12 +87,15 @@ def replay(args: argparse.Namespace, out: Path) -> dict[str, float]:
     path = found[0]
     source = yaml.safe_load((path.parent / "source.yml").read_text()) if (path.parent / "source.yml").exists() else {}
     algo = source.get("algo", path.parents[1].name)
+    args_file = path.parent / env_id / "args.yml"  # the run's env_kwargs, as the zoo's enjoy reads them
+    env_kwargs = (yaml.safe_load(args_file.read_text()) or {}).get("env_kwargs") if args_file.exists() else None
     model = load_model(f"{algo}:{path}")
     print(f"replaying {path}" + (f": {source['variant']} of spec {source['spec']!r}, seed {source['seed']}, "
                                   f"after {source['episode']} training episodes" if source else ""))  # fmt: skip
     record = evaluate_and_plot(model, env_id, args.trajectory, args.seed, source.get("variant", algo),
                                out / f"replay_{args.trajectory}.png",
-                               f"{env_id}: published agent ({path.parents[1].name}), deterministic policy, fixed start")  # fmt: skip
+                               f"{env_id}: published agent ({path.parents[1].name}), deterministic policy, fixed start",
+                               env_kwargs)  # fmt: skip
     return record.summary()
 
 

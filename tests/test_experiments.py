@@ -239,6 +239,9 @@ def test_the_best_agent_exports_loads_and_replays(tmp_path, capsys):
     assert path == agents / "mpqdpg" / "RemusTracking-RT1-v0_1" / "RemusTracking-RT1-v0.zip"
     source = yaml.safe_load((path.parent / "source.yml").read_text())
     assert source["eval_reward"] == max(bests.values()) and source["seed"] == max(bests, key=bests.get)
+    replay = demo.main(["--replay", "--agents", str(agents), "--out", str(tmp_path / "replay")])
+    assert source["fixed_start_replay"]["total_reward"] == pytest.approx(replay["total_reward"], abs=1e-3)
+    assert "mpqdpg/RemusTracking-RT1-v0_1/RemusTracking-RT1-v0.zip" in (agents / "README.md").read_text()
     # the exported agent acts as the best evaluated model did, and is smaller (no optimizer moments)
     best_path = out / "RT1" / "mpqdpg-n2" / f"seed_{source['seed']}" / "best_model.zip"
     best = MPQDPG.load(best_path, device="cpu")

@@ -13,7 +13,10 @@ replay and evaluate; ``MPQDPG.load`` still works), to::
     trained_agents/<algo>/<env_id>_1/source.yml            # which run, which episode, its evaluation
 
 so that ``python -m sb3_mpqdpg.zoo enjoy --algo <algo> --env <env_id> -f trained_agents --exp-id 1``
-replays it, as rl-baselines3-zoo's ``rl-trained-agents``.
+replays it, as rl-baselines3-zoo's ``rl-trained-agents``. The written agent is loaded back and run
+once from the trajectory's fixed start (``envs.trajectories.FIXED_STARTS``); that replay's total
+reward and RMS error go into ``source.yml``, and ``trained_agents/README.md`` is rewritten as an
+index of every agent there.
 """
 
 from __future__ import annotations
@@ -96,5 +99,42 @@ def export_agent(spec: Spec, out: str | Path, variant: str, trajectory: str, to:
         "eval_episodes": cfg.eval_episodes,
         "run_episodes_so_far": state.get("episodes"),
     }
+    source["fixed_start_replay"] = _replay(cfg, path)
     (folder / "source.yml").write_text(yaml.safe_dump(source, sort_keys=False))
+    write_index(to)
     return path
+
+
+def _replay(cfg: RunConfig, path: Path) -> dict[str, float]:
+    """Load the written agent back and run it once, deterministically, from the fixed start."""
+    import gymnasium as gym
+
+    from envs.trajectories import FIXED_STARTS
+    from sb3_mpqdpg.evaluation import run_episode
+    from sb3_mpqdpg.experiments.runner import _algo_class
+
+    agent = _algo_class(cfg.algo).load(path, device="cpu")
+    record = run_episode(agent, gym.make(cfg.env_id, **cfg.env_kwargs), seed=0, options=FIXED_STARTS[cfg.trajectory])
+    return {key: round(float(value), 3) for key, value in record.summary().items()}
+
+
+def write_index(to: str | Path) -> Path:
+    """``README.md`` of the agents folder: one row per agent, from its ``source.yml``."""
+    to = Path(to)
+    lines = ["# Trained agents", "",
+             "Written by `python -m sb3_mpqdpg.experiments export SPEC --variant V --trajectory T` (do not edit by hand:",
+             "the next export rewrites this file). Replay: `make demo MODE=replay` (`DEMO_ARGS=\"--trajectory RT2\"`),",
+             "`python -m sb3_mpqdpg.zoo enjoy --algo ALGO --env ENV -f trained_agents --exp-id 1 --no-render`, or",
+             "`python -m sb3_mpqdpg.evaluate PATH.zip los-pid --env ENV`. Fixed start: `envs.trajectories.FIXED_STARTS`.", "",
+             "| agent | spec / variant / seed | training episode | best evaluation in training (mean over the run's eval starts) "
+             "| fixed-start replay: total reward | RMS error (m) |",
+             "|---|---|---|---|---|---|"]  # fmt: skip
+    for source_file in sorted(to.glob("*/*_1/source.yml")):
+        src = yaml.safe_load(source_file.read_text())
+        replay = src.get("fixed_start_replay", {})
+        zip_path = source_file.parent / f"RemusTracking-{src['trajectory']}-v0.zip"
+        lines.append(f"| `{zip_path.relative_to(to)}` | {src['spec']} / {src['variant']} / {src['seed']} | {src['episode']} | "
+                     f"{src['eval_reward']:.1f} | {replay.get('total_reward', float('nan')):.1f} | {replay.get('rms_error', float('nan')):.2f} |")  # fmt: skip
+    index = to / "README.md"
+    index.write_text("\n".join(lines) + "\n")
+    return index

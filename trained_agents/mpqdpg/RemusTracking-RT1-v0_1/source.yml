@@ -13,3 +13,7 @@ timesteps: 880000
 eval_reward: -23701.829478522486
 eval_episodes: 3
 run_episodes_so_far: 1020
+fixed_start_replay:
+  total_reward: -22548.597
+  rms_error: 4.559
+  max_error: 11.412
