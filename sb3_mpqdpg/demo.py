@@ -36,7 +36,6 @@ from sb3_mpqdpg import MPQDPG
 from sb3_mpqdpg.evaluation import plot_episodes, run_episode
 
 
-
 def parse_args(argv=None) -> argparse.Namespace:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--timesteps", type=int, default=150_000, help="training budget in env steps")

@@ -33,7 +33,6 @@ from sb3_mpqdpg.controllers import CONTROLLERS, make_controller
 from sb3_mpqdpg.evaluation import EpisodeRecord, plot_episodes, run_episode
 
 
-
 def load_model(spec: str) -> Any:
     """``[algo:]path.zip`` to a loaded SB3 model (MPQDPG by default)."""
     from stable_baselines3 import DDPG, TD3

@@ -277,13 +277,13 @@ def test_trend_ratio_reads_flat_improving_and_worse_curves():
 
 
 def test_only_selects_runs_by_name(tmp_path):
-    from sb3_mpqdpg.experiments.runner import run_name, select_runs
+    from sb3_mpqdpg.experiments.runner import select_runs
 
     spec = load_spec(REPO / "experiments" / "publish.yml")
     assert len(select_runs(spec)) == len(spec.runs()) == 21
     picked = select_runs(spec, ["RT2/*/seed_0"])
-    assert [run_name(r) for r in picked] == ["RT2/ddpg/seed_0", "RT2/mpqdpg-n2/seed_0", "RT2/mpqdpg-n4/seed_0"]
-    assert [run_name(r) for r in select_runs(spec, ["RT1/mpqdpg-n2-random/*", "RT2/ddpg/seed_2"])] == [
+    assert [r.name for r in picked] == ["RT2/ddpg/seed_0", "RT2/mpqdpg-n2/seed_0", "RT2/mpqdpg-n4/seed_0"]
+    assert [r.name for r in select_runs(spec, ["RT1/mpqdpg-n2-random/*", "RT2/ddpg/seed_2"])] == [
         "RT2/ddpg/seed_2", "RT1/mpqdpg-n2-random/seed_0", "RT1/mpqdpg-n2-random/seed_1", "RT1/mpqdpg-n2-random/seed_2"]
     with pytest.raises(ValueError, match="matches none"):
         select_runs(spec, ["RT3/*"])

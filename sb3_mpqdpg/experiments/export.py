@@ -126,13 +126,14 @@ def write_index(to: str | Path) -> Path:
              "the next export rewrites this file). Replay: `make demo MODE=replay` (`DEMO_ARGS=\"--trajectory RT2\"`),",
              "`python -m sb3_mpqdpg.zoo enjoy --algo ALGO --env ENV -f trained_agents --exp-id 1 --no-render`, or",
              "`python -m sb3_mpqdpg.evaluate PATH.zip los-pid --env ENV`. Fixed start: `envs.trajectories.FIXED_STARTS`.", "",
-             "| agent | spec / variant / seed | training episode | best evaluation in training (mean over the run's eval starts) "
-             "| fixed-start replay: total reward | RMS error (m) |",
+             ("| agent | spec / variant / seed | training episode | best evaluation in training (mean over the run's eval starts) "
+              "| fixed-start replay: total reward | RMS error (m) |"),
              "|---|---|---|---|---|---|"]  # fmt: skip
     for source_file in sorted(to.glob("*/*_1/source.yml")):
         src = yaml.safe_load(source_file.read_text())
         replay = src.get("fixed_start_replay", {})
-        zip_path = source_file.parent / f"RemusTracking-{src['trajectory']}-v0.zip"
+        env_id = source_file.parent.name.removesuffix("_1")  # agent_folder's layout
+        zip_path = source_file.parent / f"{env_id}.zip"
         lines.append(f"| `{zip_path.relative_to(to)}` | {src['spec']} / {src['variant']} / {src['seed']} | {src['episode']} | "
                      f"{src['eval_reward']:.1f} | {replay.get('total_reward', float('nan')):.1f} | {replay.get('rms_error', float('nan')):.2f} |")  # fmt: skip
     index = to / "README.md"

@@ -110,7 +110,7 @@ def table_rows(spec: Spec, out: Path) -> tuple[dict[tuple[str, str], Row], list[
             rewards = read_rewards(cfg.folder(out))[: cfg.episodes]  # a run may have gone on under a longer spec
             done = (cfg.folder(out) / "done.json").exists()
             if len(rewards) < cfg.episodes or not done:
-                missing.append(f"{cfg.trajectory}/{cfg.variant}/seed_{cfg.seed}: {len(rewards)} of {cfg.episodes} episodes")
+                missing.append(f"{cfg.name}: {len(rewards)} of {cfg.episodes} episodes")
             if len(rewards):
                 series.append(rewards)
         if not series:
@@ -139,7 +139,7 @@ def flattening_table(spec: Spec, out: Path) -> str:
              "| trajectory | variant | episodes | training R: ratio | reading | evaluations | eval: ratio | reading |",
              "|---|---|---|---|---|---|---|---|"]  # fmt: skip
     for (trajectory, variant), row in rows.items():
-        episodes, evals = eval_curve(spec, out, trajectory, variant)
+        _, evals = eval_curve(spec, out, trajectory, variant)
         r_train, r_eval = trend_ratio(row.R), trend_ratio(evals)
         fmt = lambda r: "-" if r is None else f"{r:.2f}"  # noqa: E731
         lines.append(f"| {trajectory} | {variant} | {row.episodes} | {fmt(r_train)} | {trend_word(r_train)} | {len(evals)} | "

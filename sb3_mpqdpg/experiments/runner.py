@@ -207,19 +207,14 @@ def episodes_written(runs: list[RunConfig], out: Path) -> int:
     return count
 
 
-def run_name(cfg: RunConfig) -> str:
-    """``<trajectory>/<variant>/seed_<k>``: the run's folder under OUT, and what ``only`` matches."""
-    return f"{cfg.trajectory}/{cfg.variant}/seed_{cfg.seed}"
-
-
 def select_runs(spec: Spec, only: list[str] | None = None) -> list[RunConfig]:
     """The spec's runs, or those whose name matches one of the shell patterns ``only`` (in the spec's order)."""
     runs = spec.runs()
     if not only:
         return runs
-    chosen = [r for r in runs if any(fnmatch.fnmatchcase(run_name(r), pattern) for pattern in only)]
+    chosen = [r for r in runs if any(fnmatch.fnmatchcase(r.name, pattern) for pattern in only)]
     if not chosen:
-        raise ValueError(f"only={only!r} matches none of the runs of {spec.name!r} (e.g. {run_name(runs[0])!r})")
+        raise ValueError(f"only={only!r} matches none of the runs of {spec.name!r} (e.g. {runs[0].name!r})")
     return chosen
 
 
@@ -239,7 +234,7 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
     bar = tqdm(total=len(runs), initial=len(results), unit="run", desc=f"{spec.name}")
     if executor == "serial":
         for cfg in todo:
-            bar.set_postfix(running=run_name(cfg))
+            bar.set_postfix(running=cfg.name)
             results.append(run_one(cfg, out))
             bar.update(1)
         bar.close()

@@ -62,8 +62,13 @@ class RunConfig:
     def env_id(self) -> str:
         return f"RemusTracking-{self.trajectory}-v0"
 
+    @property
+    def name(self) -> str:
+        """``<trajectory>/<variant>/seed_<k>``: the run's folder under OUT, and what ``--only`` matches."""
+        return f"{self.trajectory}/{self.variant}/seed_{self.seed}"
+
     def folder(self, out: Path) -> Path:
-        return Path(out) / self.trajectory / self.variant / f"seed_{self.seed}"
+        return Path(out) / self.name
 
 
 @dataclass
