@@ -1,5 +1,6 @@
 """Baseline controllers and the one evaluation path."""
 
+import logging
 
 import gymnasium as gym
 import numpy as np
@@ -51,6 +52,14 @@ def test_pidnn_weights_come_from_pso_and_learn_online(rt1):
     np.testing.assert_array_equal(controller.heading.w_out, controller.weights[:3])
     with pytest.raises(ValueError, match="weights"):
         PIDNN(rt1, weights=np.ones(4))
+
+
+def test_pso_leaves_logging_and_the_working_directory_alone(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    root_handlers = list(logging.getLogger().handlers)
+    PIDNN(gym.make("RemusTracking-RT1-v0", episode_steps=20))  # a task of its own: the PSO runs
+    assert list(tmp_path.iterdir()) == []  # pyswarms' default set-up writes report.log here
+    assert logging.getLogger().handlers == root_handlers
 
 
 def test_steady_turn_radius_is_6_05_m():

@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+import contextlib
+import os
+import tempfile
+from collections.abc import Iterator
+
 import gymnasium as gym
 import numpy as np
 
@@ -98,10 +103,35 @@ class PIDNN(TrackingController):
 
 _PSO_CACHE: dict[tuple, np.ndarray] = {}
 
+#: pyswarms' own logging set-up adds a console handler and a ``report.log`` file in the working
+#: directory to the *root* logger; with this configuration (read from ``LOG_CFG``, the variable
+#: pyswarms looks up) its messages go nowhere and no other logger is touched.
+_PYSWARMS_LOGGING = """\
+version: 1
+disable_existing_loggers: false
+handlers: {null: {class: logging.NullHandler}}
+loggers: {pyswarms: {handlers: [null], propagate: false}}
+"""
+
+
+@contextlib.contextmanager
+def _quiet_pyswarms() -> Iterator[None]:
+    previous = os.environ.get("LOG_CFG")
+    with tempfile.TemporaryDirectory() as folder:
+        path = os.path.join(folder, "pyswarms-logging.yml")
+        with open(path, "w") as f:
+            f.write(_PYSWARMS_LOGGING)
+        os.environ["LOG_CFG"] = path
+        try:
+            yield
+        finally:
+            if previous is None:
+                os.environ.pop("LOG_CFG", None)
+            else:
+                os.environ["LOG_CFG"] = previous
+
 
 def _pso(env) -> np.ndarray:
-    from pyswarms.single import GlobalBestPSO
-
     def cost(particles: np.ndarray) -> np.ndarray:
         out = []
         for w in particles:
@@ -120,8 +150,11 @@ def _pso(env) -> np.ndarray:
     state = np.random.get_state()
     np.random.seed(0)  # pyswarms draws from numpy's global generator
     try:
-        optimizer = GlobalBestPSO(n_particles=12, dimensions=6, options={"c1": 1.5, "c2": 1.5, "w": 0.7}, bounds=PSO_BOUNDS)
-        _, best = optimizer.optimize(cost, iters=12, verbose=False)
+        with _quiet_pyswarms():
+            from pyswarms.single import GlobalBestPSO  # its modules set logging up on import
+
+            optimizer = GlobalBestPSO(n_particles=12, dimensions=6, options={"c1": 1.5, "c2": 1.5, "w": 0.7}, bounds=PSO_BOUNDS)
+            _, best = optimizer.optimize(cost, iters=12, verbose=False)
     finally:
         np.random.set_state(state)
     return np.asarray(best, dtype=np.float64)
