@@ -321,7 +321,7 @@ def test_smoke_learn_on_remus_tracking_with_tensorboard(tmp_path):
     tags = set(events.Tags()["scalars"])
     expected = {"train/critic_loss", "train/actor_loss", "train/q_mean", "train/eabe_max", "train/eabe_mean",
                 "train/critic_index", "train/actor_index", "rollout/ep_rew_mean", "train/learning_rate",
-                "train/actor_learning_rate", "train/n_updates", "train/actor_saturation"} | {f"train/eabe_{j}" for j in range(3)} | {f"train/critic_{j}_selected" for j in range(3)}  # fmt: skip
+                "train/actor_learning_rate", "train/n_updates", "train/actor_saturation"} | {f"train/eabe_{j}" for j in range(3)} | {f"train/actor_{i}_saturation" for i in range(2)} | {f"train/critic_{j}_selected" for j in range(3)}  # fmt: skip
     assert expected <= tags, expected - tags
     selected = [events.Scalars(f"train/critic_{j}_selected")[-1].value for j in range(3)]
     assert sum(selected) == pytest.approx(1.0)
@@ -332,12 +332,17 @@ def test_actor_saturation_reads_zero_for_fresh_actors_and_one_for_saturated_ones
     model = make(n=2, m=2, seed=0)
     model.learn(64)  # fill the buffer past learning_starts
     model.train(gradient_steps=1, batch_size=32)
-    assert model.logger.name_to_value["train/actor_saturation"] == 0.0  # last layers start at +-3e-3
+    logged = model.logger.name_to_value
+    assert logged["train/actor_saturation"] == 0.0  # last layers start at +-3e-3
+    assert logged["train/actor_0_saturation"] == logged["train/actor_1_saturation"] == 0.0
     with th.no_grad():
-        for member in model.actor.members:
-            member.layers[-1].bias.fill_(50.0)  # every tanh output at +1
+        model.actor.members[1].layers[-1].bias.fill_(-50.0)  # every tanh output of actor 1 at -1
     model.train(gradient_steps=1, batch_size=32)
-    assert model.logger.name_to_value["train/actor_saturation"] == 1.0
+    assert logged["train/actor_0_saturation"] == 0.0 and logged["train/actor_1_saturation"] == 1.0
+    with th.no_grad():
+        model.actor.members[0].layers[-1].bias.fill_(50.0)
+    model.train(gradient_steps=1, batch_size=32)
+    assert logged["train/actor_saturation"] == 1.0 and logged["train/actor_0_saturation"] == 1.0
 
 
 @pytest.mark.parametrize(

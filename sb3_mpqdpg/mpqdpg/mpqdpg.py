@@ -45,6 +45,7 @@ class MPQTarget(NamedTuple):
     current_q: list[th.Tensor]  # m x [B]  Q_j(s_l, a_l), each with its own critic's graph
     eabe: th.Tensor  # [m]  EABE_j (Algorithm 1, eq. 20)
     critic_index: int  # c, the critic to train
+    next_actions: th.Tensor  # [n, B, act]  mu_i(s_{l+1}) for every actor
     next_action_index: th.Tensor  # [B]  i*: the actor whose action is sub-greedy under Q_c (eq. 27-28)
     target: th.Tensor  # [B]  Y^c (eq. 29)
 
@@ -229,7 +230,7 @@ class MPQDPG(OffPolicyAlgorithm):
             others[c] = 0.0
             # MPQ target, eq. (29): the other m - 1 critics' average at the sub-greedy action
             target = rewards + bootstrap * (others * q_at_best).sum(dim=0) / (self.n_critics - 1)  # [B]
-        return MPQTarget(obs, current_q, eabe, c, best, target)
+        return MPQTarget(obs, current_q, eabe, c, next_actions, best, target)
 
     def train(self, gradient_steps: int, batch_size: int = 64) -> None:
         self.policy.set_training_mode(True)
@@ -242,7 +243,7 @@ class MPQDPG(OffPolicyAlgorithm):
         self.logger.record("train/learning_rate", critic_lr)
         self.logger.record("train/actor_learning_rate", actor_lr)
 
-        critic_losses, actor_losses, q_means, eabes, saturated = [], [], [], [], []
+        critic_losses, actor_losses, q_means, eabes, saturated, member_saturated = [], [], [], [], [], []
         for _ in range(gradient_steps):
             self._n_updates += 1
             replay_data = self.replay_buffer.sample(batch_size, env=self._vec_normalize_env)  # type: ignore[union-attr]
@@ -276,6 +277,9 @@ class MPQDPG(OffPolicyAlgorithm):
             eabes.append(mpq.eabe.cpu().numpy())
             # tanh outputs at their bound have no gradient: a saturated actor does not come back
             saturated.append((policy_actions.detach().abs() > SATURATION_LEVEL).float().mean().item())
+            # every actor's, on the next states the target already evaluated them at: an actor stuck at
+            # its bounds drags the mean policy (eq. 19) with it while the others train
+            member_saturated.append((mpq.next_actions.abs() > SATURATION_LEVEL).float().mean(dim=(1, 2)).cpu().numpy())
 
         eabe = np.mean(eabes, axis=0)
         self.logger.record("train/n_updates", self._n_updates)
@@ -283,6 +287,8 @@ class MPQDPG(OffPolicyAlgorithm):
         self.logger.record("train/actor_loss", np.mean(actor_losses))
         self.logger.record("train/q_mean", np.mean(q_means))
         self.logger.record("train/actor_saturation", np.mean(saturated))
+        for i, value in enumerate(np.mean(member_saturated, axis=0)):
+            self.logger.record(f"train/actor_{i}_saturation", float(value))
         self.logger.record("train/eabe_max", float(eabe.max()))
         self.logger.record("train/eabe_mean", float(eabe.mean()))
         self.logger.record("train/critic_index", c)
