@@ -18,7 +18,8 @@ import numpy as np
 @dataclass
 class EpisodeRecord:
     """One episode. ``state`` and ``reference`` have K + 1 rows (t_0 .. t_K); the per-step arrays
-    (``tracking_error``: e_k, the error each reward charged; ``tau``; ``rewards``) have K rows."""
+    (``tracking_error``: e_k, the error each reward charged; ``tau``; ``rewards``; ``observations``,
+    what the controller was given at each step) have K rows."""
 
     t: np.ndarray
     state: np.ndarray
@@ -27,6 +28,7 @@ class EpisodeRecord:
     tau: np.ndarray
     rewards: np.ndarray
     diverged: bool
+    observations: np.ndarray | None = None
 
     @property
     def total_reward(self) -> float:
@@ -53,9 +55,10 @@ def run_episode(controller: Any, env: gym.Env, seed: int | None = None, options:
     """Run one deterministic episode of ``controller`` on a RemusTracking ``env`` (not vectorised)."""
     obs, info = env.reset(seed=seed, options=options)
     times, states, refs = [info["t"]], [info["state"]], [info["reference"]]
-    errors, taus, rewards = [], [], []
+    errors, taus, rewards, observations = [], [], [], []
     done, diverged = False, False
     while not done:
+        observations.append(obs)
         action, _ = controller.predict(obs, deterministic=True)
         obs, reward, terminated, truncated, info = env.step(action)
         times.append(info["t"])
@@ -67,7 +70,8 @@ def run_episode(controller: Any, env: gym.Env, seed: int | None = None, options:
         diverged = bool(info["diverged"])
         done = terminated or truncated
     return EpisodeRecord(
-        np.array(times), np.array(states), np.array(refs), np.array(errors), np.array(taus), np.array(rewards), diverged
+        np.array(times), np.array(states), np.array(refs), np.array(errors), np.array(taus), np.array(rewards), diverged,
+        np.array(observations),
     )
 
 

@@ -1,0 +1,115 @@
+"""How saturated a trained agent's actors are: ``python -m sb3_mpqdpg.diagnostics MODEL [MODEL ...]``.
+
+    python -m sb3_mpqdpg.diagnostics trained_agents/mpqdpg/RemusTracking-RT2-v0_1/RemusTracking-RT2-v0.zip --env RemusTracking-RT2-v0
+    python -m sb3_mpqdpg.diagnostics "DDPG=ddpg_paper:runs/best_model.zip" --samples 2000
+
+A MODEL is a saved SB3 model as the evaluation CLI takes it (``path.zip`` loads as MPQDPG,
+``ddpg:``/``td3:``/``ddpg_paper:path.zip`` the others, ``LABEL=...`` names it). For each model the
+actors' tanh outputs (the normalised action in [-1, 1]) are read on two sets of observations: the
+ones its own deterministic episode visits from a fixed start, and uniform random ones over the
+observation space. Per actor and for the policy that acts (eq. (19): the mean of the actors;
+DDPG's single actor), it prints the fraction of outputs with |a| > 0.99 per action component (a
+saturated tanh passes no gradient back: such an actor stays where it is), the mean output, and the
+range the policy can command. An actor at -1 everywhere, say, leaves the mean of two actors no
+positive thrust at all.
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import torch as th
+
+import sb3_mpqdpg  # noqa: F401  (registers the env ids)
+from envs.trajectories import FIXED_STARTS, PAPER_FIXED_START
+from sb3_mpqdpg.evaluate import load_model, parse_start
+from sb3_mpqdpg.evaluation import run_episode
+from sb3_mpqdpg.mpqdpg.mpqdpg import SATURATION_LEVEL
+
+
+def actor_outputs(model: Any, observations: np.ndarray) -> np.ndarray:
+    """Every actor's tanh output ``[n, B, action_dim]`` on ``observations [B, obs_dim]`` (n = 1 for
+    SB3's DDPG and TD3); the policy that acts is their mean (eq. 19) for MPQ-DPG."""
+    obs, _ = model.policy.obs_to_tensor(np.asarray(observations, dtype=np.float32))
+    with th.no_grad():
+        if hasattr(model.policy, "features"):  # MPQDPGPolicy: the ensemble shares the features
+            out = model.actor(model.policy.features(obs))
+        else:
+            out = model.actor(obs).unsqueeze(0)
+    return out.cpu().numpy()
+
+
+def saturation_rows(outputs: np.ndarray, level: float = SATURATION_LEVEL) -> list[dict[str, Any]]:
+    """One row per actor and one for their mean: per action component, the fraction with |a| > level,
+    the mean and the range of the outputs."""
+    members = [(f"actor {i}", a) for i, a in enumerate(outputs)] if len(outputs) > 1 else []
+    rows = []
+    for name, a in [*members, ("policy (mean of actors)" if members else "policy", outputs.mean(axis=0))]:
+        rows.append({
+            "who": name,
+            "saturated": (np.abs(a) > level).mean(axis=0),
+            "mean": a.mean(axis=0),
+            "low": a.min(axis=0),
+            "high": a.max(axis=0),
+        })  # fmt: skip
+    return rows
+
+
+def diagnose(spec: str, env_id: str, start: dict | None, samples: int, seed: int) -> dict[str, list[dict[str, Any]]]:
+    """The saturation rows of one model on its own episode and on uniform random observations."""
+    model = load_model(spec.partition("=")[2] if "=" in spec else spec)
+    env = gym.make(env_id)
+    record = run_episode(model, env, seed=seed, options=start)
+    space = env.observation_space
+    rng = np.random.default_rng(seed)
+    random_obs = rng.uniform(np.maximum(space.low, -1e3), np.minimum(space.high, 1e3), size=(samples, *space.shape))
+    return {
+        "own episode": saturation_rows(actor_outputs(model, record.observations)),
+        f"{samples} random observations": saturation_rows(actor_outputs(model, random_obs)),
+    }
+
+
+def markdown(label: str, result: dict[str, list[dict[str, Any]]], level: float = SATURATION_LEVEL) -> str:
+    lines = [f"### {label}", "", f"(saturated: tanh output beyond +-{level})", "",
+             "| observations | who | thrust saturated | rudder saturated | mean thrust | mean rudder | thrust range | rudder range |",
+             "|---|---|---|---|---|---|---|---|"]  # fmt: skip
+    for source, rows in result.items():
+        for r in rows:
+            s, m, lo, hi = r["saturated"], r["mean"], r["low"], r["high"]
+            lines.append(f"| {source} | {r['who']} | {100 * s[0]:.0f} % | {100 * s[1]:.0f} % | {m[0]:+.2f} | {m[1]:+.2f} | "
+                         f"[{lo[0]:+.2f}, {hi[0]:+.2f}] | [{lo[1]:+.2f}, {hi[1]:+.2f}] |")  # fmt: skip
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> dict[str, dict[str, list[dict[str, Any]]]]:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("models", nargs="+", help="saved models [LABEL=][algo:]path.zip")
+    parser.add_argument("--env", default="RemusTracking-RT1-v0")
+    parser.add_argument("--start", default="fixed",
+                        help="'fixed' (the trajectory's fixed start, default), 'paper', 'random' or x,y,psi,u,v,r")  # fmt: skip
+    parser.add_argument("--samples", type=int, default=5000, help="uniform random observations (default 5000)")
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args(argv)
+    if args.samples < 1:
+        parser.error(f"--samples must be >= 1, got {args.samples}")
+    try:
+        if args.start == "fixed":
+            trajectory = gym.make(args.env).unwrapped.trajectory_name
+            start = FIXED_STARTS.get(trajectory, PAPER_FIXED_START)
+        else:
+            start = parse_start(args.start)
+        results = {}
+        for spec in args.models:
+            label = spec.partition("=")[0] if "=" in spec else spec
+            results[label] = diagnose(spec, args.env, start, args.samples, args.seed)
+            print(markdown(label, results[label]), end="\n\n")
+    except ValueError as exc:
+        parser.error(str(exc))
+    return results
+
+
+if __name__ == "__main__":
+    main()
