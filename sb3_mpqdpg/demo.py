@@ -77,9 +77,10 @@ def replay(args: argparse.Namespace, out: Path) -> dict[str, float]:
     import yaml
 
     from sb3_mpqdpg.evaluate import load_model
+    from sb3_mpqdpg.experiments.export import find_agents
 
     env_id = f"RemusTracking-{args.trajectory}-v0"
-    found = sorted(Path(args.agents).glob(f"*/{env_id}_1/{env_id}.zip"))
+    found = find_agents(args.agents, env_id)
     if not found:
         raise SystemExit(f"no published agent for {env_id} under {args.agents} "
                          "(write one with `python -m sb3_mpqdpg.experiments export`)")  # fmt: skip

@@ -224,6 +224,7 @@ def test_the_best_agent_exports_loads_and_replays(tmp_path, capsys):
     from sb3_mpqdpg import MPQDPG
     from sb3_mpqdpg import demo, evaluate
     from sb3_mpqdpg.experiments import export_agent
+    from sb3_mpqdpg.experiments.export import find_agents
     from sb3_mpqdpg.zoo import main as zoo
 
     spec = load_spec(write_spec(tmp_path, name="agents", episodes=4, seeds="[0, 1]"))
@@ -237,6 +238,8 @@ def test_the_best_agent_exports_loads_and_replays(tmp_path, capsys):
     agents = tmp_path / "trained_agents"
     path = export_agent(spec, out, "mpqdpg-n2", "RT1", agents)
     assert path == agents / "mpqdpg" / "RemusTracking-RT1-v0_1" / "RemusTracking-RT1-v0.zip"
+    assert find_agents(agents) == find_agents(agents, "RemusTracking-RT1-v0") == [path]
+    assert find_agents(agents, "RemusTracking-RT2-v0") == []
     source = yaml.safe_load((path.parent / "source.yml").read_text())
     assert source["eval_reward"] == max(bests.values()) and source["seed"] == max(bests, key=bests.get)
     replay = demo.main(["--replay", "--agents", str(agents), "--out", str(tmp_path / "replay")])

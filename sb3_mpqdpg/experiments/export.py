@@ -31,9 +31,25 @@ import yaml
 from sb3_mpqdpg.experiments.spec import RunConfig, Spec
 
 
+#: the zoo's experiment id of a published agent (``enjoy --exp-id 1``)
+AGENT_EXP_ID = 1
+
+
 def agent_folder(to: str | Path, algo: str, env_id: str) -> Path:
-    """Where ``export_agent`` writes (and the demo's replay reads) one agent."""
-    return Path(to) / algo / f"{env_id}_1"
+    """Where ``export_agent`` writes one agent."""
+    return Path(to) / algo / f"{env_id}_{AGENT_EXP_ID}"
+
+
+def find_agents(to: str | Path, env_id: str | None = None) -> list[Path]:
+    """The agents' ``.zip`` files under ``to`` in :func:`agent_folder`'s layout (every algorithm),
+    for ``env_id`` or for every env; sorted by path."""
+    found = []
+    for folder in sorted(Path(to).glob(f"*/*_{AGENT_EXP_ID}")):
+        env = folder.name.removesuffix(f"_{AGENT_EXP_ID}")
+        zip_path = agent_folder(to, folder.parent.name, env) / f"{env}.zip"
+        if env_id in (None, env) and zip_path.exists():
+            found.append(zip_path)
+    return found
 
 
 def best_run(spec: Spec, out: Path, variant: str, trajectory: str) -> tuple[RunConfig, dict[str, Any]]:
@@ -129,11 +145,12 @@ def write_index(to: str | Path) -> Path:
              ("| agent | spec / variant / seed | training episode | best evaluation in training (mean over the run's eval starts) "
               "| fixed-start replay: total reward | RMS error (m) |"),
              "|---|---|---|---|---|---|"]  # fmt: skip
-    for source_file in sorted(to.glob("*/*_1/source.yml")):
+    for zip_path in find_agents(to):
+        source_file = zip_path.parent / "source.yml"
+        if not source_file.exists():
+            continue
         src = yaml.safe_load(source_file.read_text())
         replay = src.get("fixed_start_replay", {})
-        env_id = source_file.parent.name.removesuffix("_1")  # agent_folder's layout
-        zip_path = source_file.parent / f"{env_id}.zip"
         lines.append(f"| `{zip_path.relative_to(to)}` | {src['spec']} / {src['variant']} / {src['seed']} | {src['episode']} | "
                      f"{src['eval_reward']:.1f} | {replay.get('total_reward', float('nan')):.1f} | {replay.get('rms_error', float('nan')):.2f} |")  # fmt: skip
     index = to / "README.md"
