@@ -264,6 +264,14 @@ def test_the_best_agent_exports_loads_and_replays(tmp_path, capsys):
         demo.main(["--replay", "--trajectory", "RT2", "--agents", str(agents), "--out", str(tmp_path / "demo")])
     with pytest.raises(ValueError, match="not in spec"):
         export_agent(spec, out, "td3", "RT1", agents)
+    # an agent kept beside the published one: its own experiment id, in the index, not replayed by the demo
+    kept = export_agent(spec, out, "mpqdpg-n2", "RT1", agents, exp_id=2)
+    assert kept == agents / "mpqdpg" / "RemusTracking-RT1-v0_2" / "RemusTracking-RT1-v0.zip"
+    assert find_agents(agents, "RemusTracking-RT1-v0") == [path]
+    assert find_agents(agents, exp_id=None) == [path, kept]
+    assert "RemusTracking-RT1-v0_2/RemusTracking-RT1-v0.zip" in (agents / "README.md").read_text()
+    with pytest.raises(ValueError, match="exp_id"):
+        export_agent(spec, out, "mpqdpg-n2", "RT1", agents, exp_id=0)
 
 
 def test_trend_ratio_reads_flat_improving_and_worse_curves():

@@ -42,6 +42,8 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--variant", default=None, help="export: the variant whose best agent to write")
     parser.add_argument("--trajectory", default=None, help="export: RT1 or RT2")
     parser.add_argument("--to", default="trained_agents", help="export: the agents folder (default trained_agents)")
+    parser.add_argument("--exp-id", type=int, default=1,
+                        help="export: the zoo's experiment id (default 1: the env's published agent, which the demo replays)")  # fmt: skip
     args = parser.parse_args(argv)
     if args.command == "export" and (args.variant is None or args.trajectory is None):
         parser.error("export needs --variant and --trajectory")
@@ -58,7 +60,7 @@ def main(argv: list[str] | None = None) -> None:
         print(f"{len(results)} runs finished ({len(spec.runs())} in the spec); results in {out}")
     elif args.command == "export":
         try:
-            path = export_agent(spec, out, args.variant, args.trajectory, args.to)
+            path = export_agent(spec, out, args.variant, args.trajectory, args.to, args.exp_id)
         except ValueError as exc:
             parser.error(str(exc))
         print(f"wrote {path} ({path.stat().st_size / 1e6:.1f} MB); source: {path.parent / 'source.yml'}")

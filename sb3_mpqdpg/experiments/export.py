@@ -13,7 +13,8 @@ replay and evaluate; ``MPQDPG.load`` still works), to::
     trained_agents/<algo>/<env_id>_1/source.yml            # which run, which episode, its evaluation
 
 so that ``python -m sb3_mpqdpg.zoo enjoy --algo <algo> --env <env_id> -f trained_agents --exp-id 1``
-replays it, as rl-baselines3-zoo's ``rl-trained-agents``. The written agent is loaded back and run
+replays it, as rl-baselines3-zoo's ``rl-trained-agents``. Experiment id 1 is the env's published agent
+(the demo's replay); ``--exp-id K`` writes ``<env_id>_K`` instead, for an agent kept beside it. The written agent is loaded back and run
 once from the trajectory's fixed start (``envs.trajectories.FIXED_STARTS``); that replay's total
 reward and RMS error go into ``source.yml``, and ``trained_agents/README.md`` is rewritten as an
 index of every agent there.
@@ -31,23 +32,26 @@ import yaml
 from sb3_mpqdpg.experiments.spec import RunConfig, Spec
 
 
-#: the zoo's experiment id of a published agent (``enjoy --exp-id 1``)
+#: the zoo's experiment id of the published agent of an env (``enjoy --exp-id 1``, the demo's replay);
+#: other ids hold agents kept beside it (e.g. the n = 4 agent of the fixed-start comparison)
 AGENT_EXP_ID = 1
 
 
-def agent_folder(to: str | Path, algo: str, env_id: str) -> Path:
+def agent_folder(to: str | Path, algo: str, env_id: str, exp_id: int = AGENT_EXP_ID) -> Path:
     """Where ``export_agent`` writes one agent."""
-    return Path(to) / algo / f"{env_id}_{AGENT_EXP_ID}"
+    return Path(to) / algo / f"{env_id}_{exp_id}"
 
 
-def find_agents(to: str | Path, env_id: str | None = None) -> list[Path]:
+def find_agents(to: str | Path, env_id: str | None = None, exp_id: int | None = AGENT_EXP_ID) -> list[Path]:
     """The agents' ``.zip`` files under ``to`` in :func:`agent_folder`'s layout (every algorithm),
-    for ``env_id`` or for every env; sorted by path."""
+    for ``env_id`` (``None``: every env) and ``exp_id`` (``None``: every id); sorted by path."""
     found = []
-    for folder in sorted(Path(to).glob(f"*/*_{AGENT_EXP_ID}")):
-        env = folder.name.removesuffix(f"_{AGENT_EXP_ID}")
-        zip_path = agent_folder(to, folder.parent.name, env) / f"{env}.zip"
-        if env_id in (None, env) and zip_path.exists():
+    for folder in sorted(Path(to).glob("*/*_*")):
+        env, _, exp = folder.name.rpartition("_")
+        if not exp.isdigit() or env_id not in (None, env) or exp_id not in (None, int(exp)):
+            continue
+        zip_path = agent_folder(to, folder.parent.name, env, int(exp)) / f"{env}.zip"
+        if zip_path.exists():
             found.append(zip_path)
     return found
 
@@ -84,15 +88,19 @@ def _drop_optimizer_state(model) -> None:
             obj.state.clear()
 
 
-def export_agent(spec: Spec, out: str | Path, variant: str, trajectory: str, to: str | Path = "trained_agents") -> Path:
-    """Write the best agent of ``variant`` on ``trajectory`` (see the module docstring); return its zip."""
+def export_agent(spec: Spec, out: str | Path, variant: str, trajectory: str, to: str | Path = "trained_agents",
+                 exp_id: int = AGENT_EXP_ID) -> Path:  # fmt: skip
+    """Write the best agent of ``variant`` on ``trajectory`` (see the module docstring) as the zoo's
+    experiment ``exp_id`` (1: the env's published agent); return its zip."""
+    if not (isinstance(exp_id, int) and exp_id >= 1):
+        raise ValueError(f"exp_id must be an integer >= 1, got {exp_id!r}")
     from sb3_mpqdpg.experiments.runner import _algo_class
 
     out = Path(out)
     cfg, info = best_run(spec, out, variant, trajectory)
     model = _algo_class(cfg.algo).load(cfg.folder(out) / "best_model.zip", device="cpu", buffer_size=1)
     _drop_optimizer_state(model)
-    folder = agent_folder(to, cfg.algo, cfg.env_id)
+    folder = agent_folder(to, cfg.algo, cfg.env_id, exp_id)
     (folder / cfg.env_id).mkdir(parents=True, exist_ok=True)
     path = folder / f"{cfg.env_id}.zip"
     model.save(path)
@@ -138,14 +146,15 @@ def write_index(to: str | Path) -> Path:
     """``README.md`` of the agents folder: one row per agent, from its ``source.yml``."""
     to = Path(to)
     lines = ["# Trained agents", "",
-             "Written by `python -m sb3_mpqdpg.experiments export SPEC --variant V --trajectory T` (do not edit by hand:",
-             "the next export rewrites this file). Replay: `make demo MODE=replay` (`DEMO_ARGS=\"--trajectory RT2\"`),",
-             "`python -m sb3_mpqdpg.zoo enjoy --algo ALGO --env ENV -f trained_agents --exp-id 1 --no-render`, or",
+             "Written by `python -m sb3_mpqdpg.experiments export SPEC --variant V --trajectory T [--exp-id K]` (do not edit",
+             "by hand: the next export rewrites this file). Experiment id 1 (`ENV_1/`) is the env's published agent;",
+             "replay it with `make demo MODE=replay` (`DEMO_ARGS=\"--trajectory RT2\"`), any of them with",
+             "`python -m sb3_mpqdpg.zoo enjoy --algo ALGO --env ENV -f trained_agents --exp-id K --no-render`, or",
              "`python -m sb3_mpqdpg.evaluate PATH.zip los-pid --env ENV`. Fixed start: `envs.trajectories.FIXED_STARTS`.", "",
              ("| agent | spec / variant / seed | training episode | best evaluation in training (mean over the run's eval starts) "
               "| fixed-start replay: total reward | RMS error (m) |"),
              "|---|---|---|---|---|---|"]  # fmt: skip
-    for zip_path in find_agents(to):
+    for zip_path in find_agents(to, exp_id=None):
         source_file = zip_path.parent / "source.yml"
         if not source_file.exists():
             continue
