@@ -25,7 +25,7 @@ import torch as th
 
 import sb3_mpqdpg  # noqa: F401  (registers the env ids)
 from envs.trajectories import FIXED_STARTS, PAPER_FIXED_START
-from sb3_mpqdpg.evaluate import load_model, parse_start
+from sb3_mpqdpg.evaluate import load_model, parse_start, split_label
 from sb3_mpqdpg.evaluation import run_episode
 from sb3_mpqdpg.mpqdpg.mpqdpg import SATURATION_LEVEL
 
@@ -60,7 +60,7 @@ def saturation_rows(outputs: np.ndarray, level: float = SATURATION_LEVEL) -> lis
 
 def diagnose(spec: str, env_id: str, start: dict | None, samples: int, seed: int) -> dict[str, list[dict[str, Any]]]:
     """The saturation rows of one model on its own episode and on uniform random observations."""
-    model = load_model(spec.partition("=")[2] if "=" in spec else spec)
+    model = load_model(split_label(spec)[1])
     env = gym.make(env_id)
     record = run_episode(model, env, seed=seed, options=start)
     space = env.observation_space
@@ -103,7 +103,7 @@ def main(argv: list[str] | None = None) -> dict[str, dict[str, list[dict[str, An
             start = parse_start(args.start)
         results = {}
         for spec in args.models:
-            label = spec.partition("=")[0] if "=" in spec else spec
+            label = split_label(spec)[0] or spec
             results[label] = diagnose(spec, args.env, start, args.samples, args.seed)
             print(markdown(label, results[label]), end="\n\n")
     except ValueError as exc:

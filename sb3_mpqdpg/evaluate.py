@@ -33,6 +33,10 @@ from sb3_mpqdpg.controllers import CONTROLLERS, make_controller
 from sb3_mpqdpg.evaluation import EpisodeRecord, plot_episodes, run_episode
 
 
+#: the ``algo:`` prefixes of a saved model (no prefix: MPQDPG)
+ALGOS = ("mpqdpg", "ddpg", "td3", "ddpg_paper")
+
+
 def load_model(spec: str) -> Any:
     """``[algo:]path.zip`` to a loaded SB3 model (MPQDPG by default)."""
     from stable_baselines3 import DDPG, TD3
@@ -41,15 +45,30 @@ def load_model(spec: str) -> Any:
     from sb3_mpqdpg.baselines import PaperDDPG
 
     algos = {"mpqdpg": MPQDPG, "ddpg": DDPG, "td3": TD3, "ddpg_paper": PaperDDPG}
-    algo, _, path = spec.rpartition(":") if ":" in spec and spec.split(":", 1)[0] in algos else ("mpqdpg", "", spec)
+    assert set(algos) == set(ALGOS)
+    algo, _, path = spec.partition(":") if spec.split(":", 1)[0] in algos else ("mpqdpg", "", spec)
     if not Path(path).exists() and not Path(path + ".zip").exists():
         raise ValueError(f"no saved model at {path!r} (and {spec!r} is not a controller: {sorted(CONTROLLERS)})")
     return algos[algo].load(path, device="cpu")
 
 
+def split_label(spec: str) -> tuple[str | None, str]:
+    """``LABEL=[algo:]path.zip`` to ``(LABEL, "[algo:]path.zip")``; ``(None, spec)`` without a label.
+    The label may itself hold ``=`` (``"n=4=agent.zip"``): the split is at the first ``=`` after which
+    a saved model exists, else at the first ``=``."""
+    positions = [i for i, char in enumerate(spec) if char == "="]
+    for i in positions:
+        algo, _, path = spec[i + 1 :].partition(":")
+        if algo not in ALGOS or not path:
+            path = spec[i + 1 :]
+        if Path(path).exists() or Path(path + ".zip").exists():
+            return spec[:i], spec[i + 1 :]
+    return (spec[: positions[0]], spec[positions[0] + 1 :]) if positions else (None, spec)
+
+
 def build(spec: str, env: gym.Env) -> tuple[str, Any]:
-    if "=" in spec:  # LABEL=[algo:]path.zip names a saved model in the tables and figures
-        label, _, path = spec.partition("=")
+    label, path = split_label(spec)
+    if label is not None:  # LABEL=[algo:]path.zip names a saved model in the tables and figures
         return label, build(path, env)[1]
     if spec in CONTROLLERS:
         return spec, make_controller(spec, env)
@@ -82,6 +101,8 @@ def evaluate(specs: list[str], env_id: str, episodes: int, seed: int, start: dic
     for spec in specs:
         env = gym.make(env_id, **env_kwargs)
         name, controller = build(spec, env)
+        if name in results:
+            raise ValueError(f"two controllers are named {name!r}: give one a label, LABEL=path.zip")
         results[name] = [run_episode(controller, env, seed=seed + i, options=start) for i in range(episodes)]
     space = gym.make(env_id, **env_kwargs).action_space
     low, high = space.low.astype(np.float64), space.high.astype(np.float64)

@@ -8,7 +8,7 @@ import pytest
 
 import sb3_mpqdpg  # noqa: F401
 from sb3_mpqdpg.controllers import CONTROLLERS, LOSPID, NMPC, PIDNN, make_controller, steady_turn_radius
-from sb3_mpqdpg.evaluate import evaluate, main, parse_start
+from sb3_mpqdpg.evaluate import evaluate, main, parse_start, split_label
 from sb3_mpqdpg.evaluation import run_episode
 
 from envs.trajectories import PAPER_FIXED_START as PAPER_START
@@ -101,6 +101,13 @@ def test_a_saved_model_goes_through_the_same_path(tmp_path):
     results = evaluate([str(tmp_path / "tiny.zip"), "los-pid"], "RemusTracking-RT1-v0", episodes=1, seed=0,
                        start=PAPER_START, ts=0.05, out=tmp_path / "out")  # fmt: skip
     assert len(results["tiny"][0].rewards) == 2000  # 100 s at Ts = 0.05
+    # labels may hold "=" and ","; two controllers of one name are refused rather than overwritten
+    tiny = tmp_path / "tiny.zip"
+    results = evaluate([f"n=2, x0.01={tiny}", f"n=4=mpqdpg:{tiny}"], "RemusTracking-RT1-v0", episodes=1, seed=0, out=None)
+    assert list(results) == ["n=2, x0.01", "n=4"]
+    assert split_label("los-pid") == (None, "los-pid") and split_label("a=b=missing.zip") == ("a", "b=missing.zip")
+    with pytest.raises(ValueError, match="two controllers"):
+        evaluate([str(tiny), f"tiny={tiny}"], "RemusTracking-RT1-v0", episodes=1, seed=0, out=None)
 
 
 def test_bad_names_and_arguments(tmp_path, rt1):
