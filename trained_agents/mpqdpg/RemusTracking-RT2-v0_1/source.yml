@@ -8,12 +8,12 @@ hyperparams:
 reward_scale: 1.0
 trajectory: RT2
 seed: 0
-episode: 630
-timesteps: 630000
-eval_reward: -1552737.0242938849
+episode: 1000
+timesteps: 1000000
+eval_reward: -655477.4732591485
 eval_episodes: 3
-run_episodes_so_far: 820
+run_episodes_so_far: 1000
 fixed_start_replay:
-  total_reward: -1563874.257
-  rms_error: 39.515
-  max_error: 69.936
+  total_reward: -700387.486
+  rms_error: 26.397
+  max_error: 46.087
