@@ -59,8 +59,9 @@ def saturation_rows(outputs: np.ndarray, level: float = SATURATION_LEVEL) -> lis
 
 
 def diagnose(spec: str, env_id: str, start: dict | None, samples: int, seed: int) -> dict[str, list[dict[str, Any]]]:
-    """The saturation rows of one model on its own episode and on uniform random observations."""
-    model = load_model(split_label(spec)[1])
+    """The saturation rows of one saved model (``[algo:]path.zip``) on its own episode and on uniform
+    random observations."""
+    model = load_model(spec)
     env = gym.make(env_id)
     record = run_episode(model, env, seed=seed, options=start)
     space = env.observation_space
@@ -103,8 +104,9 @@ def main(argv: list[str] | None = None) -> dict[str, dict[str, list[dict[str, An
             start = parse_start(args.start)
         results = {}
         for spec in args.models:
-            label = split_label(spec)[0] or spec
-            results[label] = diagnose(spec, args.env, start, args.samples, args.seed)
+            label, path = split_label(spec)
+            label = label or spec
+            results[label] = diagnose(path, args.env, start, args.samples, args.seed)
             print(markdown(label, results[label]), end="\n\n")
     except ValueError as exc:
         parser.error(str(exc))

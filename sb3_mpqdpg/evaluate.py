@@ -37,6 +37,12 @@ from sb3_mpqdpg.evaluation import EpisodeRecord, plot_episodes, run_episode
 ALGOS = ("mpqdpg", "ddpg", "td3", "ddpg_paper")
 
 
+def split_algo(spec: str) -> tuple[str, str]:
+    """``[algo:]path.zip`` to ``(algo, path)``; no known prefix: ``("mpqdpg", spec)``."""
+    algo, _, path = spec.partition(":")
+    return (algo, path) if algo in ALGOS and path else ("mpqdpg", spec)
+
+
 def load_model(spec: str) -> Any:
     """``[algo:]path.zip`` to a loaded SB3 model (MPQDPG by default)."""
     from stable_baselines3 import DDPG, TD3
@@ -45,8 +51,7 @@ def load_model(spec: str) -> Any:
     from sb3_mpqdpg.baselines import PaperDDPG
 
     algos = {"mpqdpg": MPQDPG, "ddpg": DDPG, "td3": TD3, "ddpg_paper": PaperDDPG}
-    assert set(algos) == set(ALGOS)
-    algo, _, path = spec.partition(":") if spec.split(":", 1)[0] in algos else ("mpqdpg", "", spec)
+    algo, path = split_algo(spec)
     if not Path(path).exists() and not Path(path + ".zip").exists():
         raise ValueError(f"no saved model at {path!r} (and {spec!r} is not a controller: {sorted(CONTROLLERS)})")
     return algos[algo].load(path, device="cpu")
@@ -58,9 +63,7 @@ def split_label(spec: str) -> tuple[str | None, str]:
     a saved model exists, else at the first ``=``."""
     positions = [i for i, char in enumerate(spec) if char == "="]
     for i in positions:
-        algo, _, path = spec[i + 1 :].partition(":")
-        if algo not in ALGOS or not path:
-            path = spec[i + 1 :]
+        path = split_algo(spec[i + 1 :])[1]
         if Path(path).exists() or Path(path + ".zip").exists():
             return spec[:i], spec[i + 1 :]
     return (spec[: positions[0]], spec[positions[0] + 1 :]) if positions else (None, spec)
