@@ -164,6 +164,35 @@ def test_a_finished_run_is_extended_when_the_spec_asks_for_more_episodes(tmp_pat
     assert rows[:3] == first and [int(r["timesteps"]) for r in rows] == [50 * i for i in range(1, 6)]
 
 
+@pytest.mark.skipif(sys.platform == "win32", reason="runs are locked with fcntl.flock")
+def test_a_run_another_process_is_training_is_skipped_not_written_into(tmp_path, capsys):
+    from sb3_mpqdpg.experiments import RunLockedError, run_one
+
+    spec = load_spec(write_spec(tmp_path, name="locked", episodes=1, seeds="[0]"))
+    out = tmp_path / "out"
+    busy, free = spec.runs()
+    folder = busy.folder(out)
+    folder.mkdir(parents=True)
+    holder = subprocess.Popen([sys.executable, "-c", (
+        "import fcntl, os, sys, time\n"
+        f"f = open({str(folder / 'run.lock')!r}, 'a+'); fcntl.flock(f, fcntl.LOCK_EX)\n"
+        "f.truncate(0); f.write(str(os.getpid())); f.flush(); print('held', flush=True); time.sleep(120)")],
+        stdout=subprocess.PIPE, text=True)  # fmt: skip
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        with pytest.raises(RunLockedError, match=f"pid {holder.pid}"):
+            run_one(busy, out)
+        results = run_spec(spec, out, executor="serial")
+        assert [r["run"]["variant"] for r in results] == [free.variant]
+        assert f"skipped {busy.name}" in capsys.readouterr().err
+        assert not (folder / "episodes.csv").exists()  # nothing written into the busy run
+    finally:
+        holder.kill()
+        holder.wait()
+    (result,) = [r for r in run_spec(spec, out, executor="serial") if r["run"]["variant"] == busy.variant]
+    assert result["episodes"] == 1  # its lock went with its process: the run goes on
+
+
 @pytest.mark.parametrize(
     "text, message",
     [

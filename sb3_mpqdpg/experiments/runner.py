@@ -9,7 +9,12 @@ Each run writes into its folder ``OUT/<trajectory>/<variant>/seed_<k>/``:
 - ``checkpoint/``: model, replay buffer and ``state.json``, every ``checkpoint_every`` episodes;
 - ``best_eval.npz``: the best evaluation episode's path (for the trajectory figure), and
   ``best_model.zip``: the model (no replay buffer) as it was at that evaluation;
-- ``tensorboard/``, ``model.zip`` and ``done.json`` at the end.
+- ``tensorboard/``, ``model.zip`` and ``done.json`` at the end;
+- ``run.lock``: held (``flock``) by the process training the run, so that a second ``run`` of the
+  spec started beside the first (another shell, another ``--only``) skips the run instead of
+  writing into it too. The lock goes with its process, so a killed run leaves none behind; where
+  ``fcntl`` is missing (Windows) or the filesystem ignores ``flock`` (some network mounts), runs
+  are not locked.
 
 A second ``run`` skips runs with ``done.json`` and resumes the others from their last checkpoint,
 dropping CSV rows written after it. A finished run keeps its final checkpoint, so raising the spec's
@@ -20,12 +25,14 @@ is not bit-identical to an uninterrupted run.)
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import csv
 import fnmatch
 import json
 import math
 import os
+import sys
 import time
 from dataclasses import asdict
 from pathlib import Path
@@ -77,6 +84,36 @@ def eval_starts(cfg: RunConfig) -> list[dict | int]:
     return starts
 
 
+class RunLockedError(RuntimeError):
+    """The run is being trained by another process (its ``run.lock`` is held)."""
+
+
+@contextlib.contextmanager
+def run_lock(folder: Path):
+    """Hold ``folder/run.lock`` for the block, or raise :class:`RunLockedError` naming the holder's pid."""
+    try:
+        import fcntl
+    except ImportError:  # Windows: runs are not locked
+        yield
+        return
+    folder.mkdir(parents=True, exist_ok=True)
+    with open(folder / "run.lock", "a+") as f:
+        try:
+            fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            f.seek(0)
+            holder = f.read().strip() or "?"
+            raise RunLockedError(f"{folder} is being run by another process (pid {holder})") from None
+        f.seek(0)
+        f.truncate()
+        f.write(str(os.getpid()))
+        f.flush()
+        try:
+            yield
+        finally:
+            fcntl.flock(f, fcntl.LOCK_UN)
+
+
 def is_finished(cfg: RunConfig, out: str | Path) -> bool:
     """Has the run written ``done.json`` for ``cfg.episodes`` (or more, or with no checkpoint to extend)?"""
     folder = cfg.folder(Path(out))
@@ -87,7 +124,13 @@ def is_finished(cfg: RunConfig, out: str | Path) -> bool:
 
 
 def run_one(cfg: RunConfig, out: str | Path) -> dict[str, Any]:
-    """Train one run to ``cfg.episodes`` episodes, resuming from its checkpoint if there is one."""
+    """Train one run to ``cfg.episodes`` episodes, resuming from its checkpoint if there is one
+    (:class:`RunLockedError` if another process is training it)."""
+    with run_lock(cfg.folder(Path(out))):
+        return _train(cfg, out)
+
+
+def _train(cfg: RunConfig, out: str | Path) -> dict[str, Any]:
     import gymnasium as gym
     import torch as th
     from stable_baselines3.common.callbacks import BaseCallback
@@ -99,7 +142,6 @@ def run_one(cfg: RunConfig, out: str | Path) -> dict[str, Any]:
     from sb3_mpqdpg.zoo import load_hyperparams
 
     folder = cfg.folder(Path(out))
-    folder.mkdir(parents=True, exist_ok=True)
     done_file = folder / "done.json"
     if is_finished(cfg, out):
         return json.loads(done_file.read_text())
@@ -223,7 +265,9 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
     """Run every run of ``spec`` not finished yet: on Ray (local by default, ``address`` for a cluster)
     or one after the other in this process (``executor="serial"``). A progress bar shows runs done and
     running, and the training episodes written over all the spec's episodes. ``only`` (shell patterns
-    such as ``"RT2/*/seed_0"``) runs a part of the spec first; the report always covers the whole spec."""
+    such as ``"RT2/*/seed_0"``) runs a part of the spec first; the report always covers the whole spec.
+    Runs another process is training (``run.lock`` held) are skipped with a message and left out of
+    the results."""
     from tqdm import tqdm
 
     out = Path(out)
@@ -232,10 +276,27 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
     todo = [r for r in runs if not is_finished(r, out)]
     results = [json.loads((r.folder(out) / "done.json").read_text()) for r in runs if r not in todo]
     bar = tqdm(total=len(runs), initial=len(results), unit="run", desc=f"{spec.name}")
+
+    def skip(cfg: RunConfig, error: RunLockedError) -> None:
+        error = getattr(error, "cause", error)  # Ray's RayTaskError(RunLockedError) holds the task's own
+        bar.write(f"skipped {cfg.name}: {error}", file=sys.stderr)
+        bar.update(1)
+
+    for cfg in list(todo):
+        try:
+            with run_lock(cfg.folder(out)):
+                pass
+        except RunLockedError as error:
+            todo.remove(cfg)
+            skip(cfg, error)
     if executor == "serial":
         for cfg in todo:
             bar.set_postfix(running=cfg.name)
-            results.append(run_one(cfg, out))
+            try:
+                results.append(run_one(cfg, out))
+            except RunLockedError as error:  # taken since the check above
+                skip(cfg, error)
+                continue
             bar.update(1)
         bar.close()
         return results
@@ -255,8 +316,12 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
         bar.set_postfix(running=len(pending), episodes=f"{episodes_written(runs, out)}/{total_episodes}")
         ready, _ = ray.wait(list(pending), num_returns=1, timeout=5.0)
         for ref in ready:
-            pending.pop(ref)
-            results.append(ray.get(ref))
+            cfg = pending.pop(ref)
+            try:
+                results.append(ray.get(ref))
+            except RunLockedError as error:  # Ray re-raises a task's exception as a subclass of its type
+                skip(cfg, error)
+                continue
             bar.update(1)
     bar.close()
     return results
