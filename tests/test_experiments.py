@@ -116,6 +116,22 @@ def test_partial_results_are_reported_as_missing(tmp_path):
     (folder / "episodes.csv").write_text("episode,timesteps,total_reward,rms_error,wall_time\n1,50,-10,1,0\n2,100,-9,1,1\n")
     table = markdown_table(spec, tmp_path / "out")
     assert "RT1/ddpg/seed_0: 2 of 6 episodes" in table and "RT1/ddpg/seed_1: 0 of 6 episodes" in table
+    assert "| ddpg | 1 | 2 | -9.0 | -9.5 |" in table  # no seed has finished: the partial one, as far as it goes
+
+
+def test_a_seed_still_running_does_not_shorten_the_finished_seeds_row(tmp_path):
+    spec = load_spec(write_spec(tmp_path, name="running", episodes=6, extra_variant=False))
+    out = tmp_path / "out"
+    header = "episode,timesteps,total_reward,rms_error,wall_time\n"
+    finished, running = (cfg.folder(out) for cfg in spec.runs())
+    for folder, rewards in ((finished, [-60, -50, -40, -30, -20, -10]), (running, [-1000, -1000])):
+        folder.mkdir(parents=True)
+        (folder / "episodes.csv").write_text(header + "".join(f"{i + 1},{50 * (i + 1)},{r},1,{i}\n" for i, r in enumerate(rewards)))
+    (finished / "done.json").write_text("{}")
+    rows, missing = table_rows(spec, out)
+    row = rows[("RT1", "ddpg")]
+    assert (row.seeds, row.episodes, row.R_av) == (1, 6, pytest.approx(-25.0))  # seed 0 alone, all 6 episodes
+    assert missing == ["RT1/ddpg/seed_1: 2 of 6 episodes (not in the table)"]
 
 
 def test_a_killed_run_resumes_from_its_checkpoint(tmp_path):

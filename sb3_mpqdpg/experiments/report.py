@@ -3,7 +3,11 @@
 Definitions (Section V-A): R is, per episode, the total reward averaged over the seeds;
 R_best = max R; R_av and STD-DEV_R are the mean and the (population) standard deviation of R over
 the last two-thirds of the episodes (the paper's [500, 1500] of 1500: here episodes E/3 + 1 .. E);
-IR_n = 1 - R_av(n) / R_av(baseline). Seeds are cut to the episodes they all have.
+IR_n = 1 - R_av(n) / R_av(baseline). A row holds the seeds that have finished all the spec's
+episodes; a variant none of whose seeds has finished yet shows its partial seeds, cut to the episodes
+they all have (its "episodes" column then reads fewer than the spec's). Partial seeds left out of a
+row are listed under "Missing or unfinished" as such, so a seed still running never shortens the
+window of the finished ones.
 
 Whether a curve has flattened (ours; the paper shows it only by its figures): the median cost
 (-R) of the last fifth of the episodes over the median cost of the fifth before it
@@ -105,14 +109,13 @@ def table_rows(spec: Spec, out: Path) -> tuple[dict[tuple[str, str], Row], list[
         groups.setdefault((cfg.trajectory, cfg.variant), []).append(cfg)
     rows, missing = {}, []
     for key, cfgs in groups.items():
-        series = []
-        for cfg in cfgs:
-            rewards = read_rewards(cfg.folder(out))[: cfg.episodes]  # a run may have gone on under a longer spec
-            done = (cfg.folder(out) / "done.json").exists()
-            if len(rewards) < cfg.episodes or not done:
-                missing.append(f"{cfg.name}: {len(rewards)} of {cfg.episodes} episodes")
-            if len(rewards):
-                series.append(rewards)
+        series = [read_rewards(cfg.folder(out))[: cfg.episodes] for cfg in cfgs]  # a run may have gone on under a longer spec
+        complete = [len(s) == cfg.episodes for s, cfg in zip(series, cfgs)]
+        for s, cfg, full in zip(series, cfgs, complete):
+            if not full or not (cfg.folder(out) / "done.json").exists():
+                left_out = " (not in the table)" if any(complete) and not full and len(s) else ""
+                missing.append(f"{cfg.name}: {len(s)} of {cfg.episodes} episodes{left_out}")
+        series = [s for s, full in zip(series, complete) if full] if any(complete) else [s for s in series if len(s)]
         if not series:
             continue
         n = min(len(s) for s in series)
@@ -122,10 +125,13 @@ def table_rows(spec: Spec, out: Path) -> tuple[dict[tuple[str, str], Row], list[
 
 
 def eval_curve(spec: Spec, out: Path, trajectory: str, variant: str) -> tuple[np.ndarray, np.ndarray]:
-    """Evaluation episodes all seeds have reached, and the seed-averaged evaluation reward there."""
-    curves = [read_eval(c.folder(out)) for c in spec.runs() if c.trajectory == trajectory and c.variant == variant]
-    curves = [(e[e <= spec.episodes], r[e <= spec.episodes]) for e, r in curves]
-    curves = [c for c in curves if len(c[0])]
+    """Evaluation episodes all the row's seeds have reached (the finished seeds, if any has finished:
+    as :func:`table_rows`), and the seed-averaged evaluation reward there."""
+    cfgs = [c for c in spec.runs() if c.trajectory == trajectory and c.variant == variant]
+    curves = [read_eval(c.folder(out)) for c in cfgs]
+    curves = [(e[e <= c.episodes], r[e <= c.episodes]) for (e, r), c in zip(curves, cfgs)]
+    finished = [c for c, cfg in zip(curves, cfgs) if len(c[0]) and c[0][-1] == cfg.episodes]
+    curves = finished or [c for c in curves if len(c[0])]
     if not curves:
         return np.zeros(0), np.zeros(0)
     n = min(len(c[0]) for c in curves)
