@@ -11,6 +11,7 @@ baseline: ddpg
 checkpoint_every: 10
 eval_every: 10
 eval_episodes: 3
+snapshot_every: 100     # the policy every 100 episodes (weights only), for `diagnostics --snapshots`
 variants:
   ddpg: {algo: ddpg_paper, conf: zoo_configs/ddpg_paper.yml}
   mpqdpg-n2: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {n_actors: 2, n_critics: 2}}

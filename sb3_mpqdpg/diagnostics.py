@@ -12,11 +12,20 @@ DDPG's single actor), it prints the fraction of outputs with |a| > 0.99 per acti
 saturated tanh passes no gradient back: such an actor stays where it is), the mean output, and the
 range the policy can command. An actor at -1 everywhere, say, leaves the mean of two actors no
 positive thrust at all.
+
+    python -m sb3_mpqdpg.diagnostics --snapshots ~/sb3_mpqdpg_results/publish/RT1/mpqdpg-n4/seed_0
+
+reads a run's policy snapshots (``snapshots/episode_<k>.zip``, written by the experiment runner
+every ``snapshot_every`` episodes; the run's ``config.json`` names its algorithm and trajectory) and
+prints one line per snapshot: each actor's saturation (thrust/rudder) on its own episode from the
+fixed start, and the range of the acting policy's rudder there.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
@@ -85,9 +94,36 @@ def markdown(label: str, result: dict[str, list[dict[str, Any]]], level: float =
     return "\n".join(lines)
 
 
+def over_training(run_folder: str | Path, start: dict | str | None = "fixed", samples: int = 200, seed: int = 0) -> str:
+    """A markdown table of a run's snapshots (see the module docstring), each one's own episode from
+    ``start``: ``"fixed"`` (the trajectory's fixed start), a start dict, or None (a random start)."""
+    run_folder = Path(run_folder).expanduser()
+    config_file = run_folder / "config.json"
+    if not config_file.exists():
+        raise ValueError(f"{run_folder} is not an experiment run folder (no config.json)")
+    config = json.loads(config_file.read_text())
+    snapshots = sorted((run_folder / "snapshots").glob("episode_*.zip"))
+    if not snapshots:
+        raise ValueError(f"{run_folder} has no snapshots/episode_<k>.zip (run its spec with snapshot_every > 0)")
+    env_id = f"RemusTracking-{config['trajectory']}-v0"
+    where = "the fixed start" if start == "fixed" else "a random start" if start is None else f"{start}"
+    if start == "fixed":
+        start = FIXED_STARTS.get(config["trajectory"], PAPER_FIXED_START)
+    lines = [f"### {config['trajectory']} / {config['variant']} / seed {config['seed']}", "",
+             f"(own episode from {where}; saturated: tanh output beyond +-{SATURATION_LEVEL})", "",
+             "| episode | actors' saturation, thrust/rudder % (per actor) | policy rudder range |", "|---|---|---|"]  # fmt: skip
+    for path in snapshots:
+        rows = diagnose(f"{config['algo']}:{path}", env_id, start, samples, seed)["own episode"]
+        actors = ", ".join(f"{100 * r['saturated'][0]:.0f}/{100 * r['saturated'][1]:.0f}" for r in rows[:-1] or rows)
+        policy = rows[-1]
+        lines.append(f"| {int(path.stem.split('_')[1])} | {actors} | [{policy['low'][1]:+.2f}, {policy['high'][1]:+.2f}] |")
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> dict[str, dict[str, list[dict[str, Any]]]]:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("models", nargs="+", help="saved models [LABEL=][algo:]path.zip")
+    parser.add_argument("models", nargs="*", help="saved models [LABEL=][algo:]path.zip")
+    parser.add_argument("--snapshots", metavar="RUN_FOLDER", help="an experiment run's folder: one line per policy snapshot")
     parser.add_argument("--env", default="RemusTracking-RT1-v0")
     parser.add_argument("--start", default="fixed",
                         help="'fixed' (the trajectory's fixed start, default), 'paper', 'random' or x,y,psi,u,v,r")  # fmt: skip
@@ -96,7 +132,13 @@ def main(argv: list[str] | None = None) -> dict[str, dict[str, list[dict[str, An
     args = parser.parse_args(argv)
     if args.samples < 1:
         parser.error(f"--samples must be >= 1, got {args.samples}")
+    if not args.models and not args.snapshots:
+        parser.error("give saved models, or --snapshots RUN_FOLDER")
     try:
+        if args.snapshots:
+            print(over_training(args.snapshots, "fixed" if args.start == "fixed" else parse_start(args.start), args.samples, args.seed))
+            if not args.models:
+                return {}
         if args.start == "fixed":
             trajectory = gym.make(args.env).unwrapped.trajectory_name
             start = FIXED_STARTS.get(trajectory, PAPER_FIXED_START)

@@ -50,3 +50,9 @@ def test_bad_arguments(tmp_path, capsys):
     with pytest.raises(SystemExit):
         main([str(tmp_path / "missing.zip"), "--samples", "0"])
     assert "--samples" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main([])
+    assert "--snapshots RUN_FOLDER" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["--snapshots", str(tmp_path)])
+    assert "not an experiment run folder" in capsys.readouterr().err

@@ -343,3 +343,53 @@ def test_only_selects_runs_by_name(tmp_path):
         "RT2/ddpg/seed_2", "RT1/mpqdpg-n2-random/seed_0", "RT1/mpqdpg-n2-random/seed_1", "RT1/mpqdpg-n2-random/seed_2"]
     with pytest.raises(ValueError, match="matches none"):
         select_runs(spec, ["RT3/*"])
+
+
+def test_policy_only_save_is_smaller_replays_the_same_and_leaves_the_model_as_it_was(tmp_path):
+    import torch as th
+
+    from sb3_mpqdpg import MPQDPG
+    from sb3_mpqdpg.common.saving import save_policy_only
+
+    model = MPQDPG("MlpPolicy", "RemusTracking-RT1-v0", policy_kwargs={"net_arch": [32, 32]}, learning_starts=20, seed=0)
+    model.learn(40)
+    moments = [{k: v.clone() for k, v in s.items()} for opt in model.policy.actor_optimizers for s in opt.state.values()]
+    save_policy_only(model, tmp_path / "policy.zip")
+    model.save(tmp_path / "full.zip")
+    assert (tmp_path / "policy.zip").stat().st_size < 0.6 * (tmp_path / "full.zip").stat().st_size
+    after = [s for opt in model.policy.actor_optimizers for s in opt.state.values()]
+    assert len(after) == len(moments) and all(th.equal(a[k], b[k]) for a, b in zip(after, moments) for k in b)
+    obs = np.random.default_rng(0).uniform(-5, 5, size=(16, model.observation_space.shape[0])).astype(np.float32)
+    loaded = MPQDPG.load(tmp_path / "policy.zip", device="cpu")
+    np.testing.assert_array_equal(loaded.predict(obs, deterministic=True)[0], model.predict(obs, deterministic=True)[0])
+
+
+def test_snapshots_are_kept_every_k_episodes_and_retaken_after_a_resume(tmp_path, capsys):
+    from sb3_mpqdpg import diagnostics
+    from sb3_mpqdpg.baselines import PaperDDPG
+
+    path = write_spec(tmp_path, name="snap", episodes=4, seeds="[0]", extra_variant=False, checkpoint_every=2)
+    path.write_text(path.read_text().replace("eval_episodes: 1\n", "eval_episodes: 1\nsnapshot_every: 2\n"))
+    spec = load_spec(path)
+    (cfg,) = spec.runs()
+    out = tmp_path / "out"
+    run_spec(spec, out, executor="serial")
+    snapshots = cfg.folder(out) / "snapshots"
+    assert sorted(p.name for p in snapshots.iterdir()) == ["episode_00002.zip", "episode_00004.zip"]
+    checkpoint = PaperDDPG.load(cfg.folder(out) / "checkpoint" / "model.zip", device="cpu")  # episode 4
+    obs = np.zeros((1, *checkpoint.observation_space.shape), dtype=np.float32)
+    last = PaperDDPG.load(snapshots / "episode_00004.zip", device="cpu")
+    np.testing.assert_array_equal(last.predict(obs, deterministic=True)[0], checkpoint.predict(obs, deterministic=True)[0])
+    (snapshots / "episode_00005.zip").write_bytes(b"taken after the last checkpoint, then lost in a crash")
+    path.write_text(path.read_text().replace("episodes: 4", "episodes: 6"))
+    run_spec(load_spec(path), out, executor="serial")  # extended from the checkpoint of episode 4
+    assert sorted(p.name for p in snapshots.iterdir()) == ["episode_00002.zip", "episode_00004.zip", "episode_00006.zip"]
+    table = diagnostics.over_training(cfg.folder(out), samples=10)
+    assert "### RT1 / ddpg / seed 0" in table and [line.split(" |")[0] for line in table.splitlines()[-3:]] == ["| 2", "| 4", "| 6"]
+    bare = tmp_path / "bare"
+    bare.mkdir()
+    (bare / "config.json").write_bytes((cfg.folder(out) / "config.json").read_bytes())
+    with pytest.raises(ValueError, match="no snapshots"):
+        diagnostics.over_training(bare, samples=10)
+    with pytest.raises(ValueError, match="not an experiment run folder"):
+        diagnostics.over_training(tmp_path, samples=10)

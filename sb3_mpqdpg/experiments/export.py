@@ -77,33 +77,22 @@ def best_run(spec: Spec, out: Path, variant: str, trajectory: str) -> tuple[RunC
     return best
 
 
-def _drop_optimizer_state(model) -> None:
-    """Empty every optimizer's moments (what a replayed agent does not need: MBs per network)."""
-    names, _ = model._get_torch_save_params()
-    for name in names:
-        obj = model
-        for attr in name.split("."):
-            obj = getattr(obj, attr)
-        if hasattr(obj, "state") and hasattr(obj, "param_groups"):
-            obj.state.clear()
-
-
 def export_agent(spec: Spec, out: str | Path, variant: str, trajectory: str, to: str | Path = "trained_agents",
                  exp_id: int = AGENT_EXP_ID) -> Path:  # fmt: skip
     """Write the best agent of ``variant`` on ``trajectory`` (see the module docstring) as the zoo's
     experiment ``exp_id`` (1: the env's published agent); return its zip."""
     if not (isinstance(exp_id, int) and exp_id >= 1):
         raise ValueError(f"exp_id must be an integer >= 1, got {exp_id!r}")
+    from sb3_mpqdpg.common.saving import save_policy_only
     from sb3_mpqdpg.experiments.runner import _algo_class
 
     out = Path(out)
     cfg, info = best_run(spec, out, variant, trajectory)
     model = _algo_class(cfg.algo).load(cfg.folder(out) / "best_model.zip", device="cpu", buffer_size=1)
-    _drop_optimizer_state(model)
     folder = agent_folder(to, cfg.algo, cfg.env_id, exp_id)
     (folder / cfg.env_id).mkdir(parents=True, exist_ok=True)
     path = folder / f"{cfg.env_id}.zip"
-    model.save(path)
+    save_policy_only(model, path)
     (folder / cfg.env_id / "config.yml").write_text(yaml.safe_dump({"normalize": False}))
     (folder / cfg.env_id / "args.yml").write_text(yaml.safe_dump({"env_kwargs": cfg.env_kwargs or None}))
     state_file = cfg.folder(out) / "checkpoint" / "state.json"

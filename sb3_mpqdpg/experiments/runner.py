@@ -9,6 +9,9 @@ Each run writes into its folder ``OUT/<trajectory>/<variant>/seed_<k>/``:
 - ``checkpoint/``: model, replay buffer and ``state.json``, every ``checkpoint_every`` episodes;
 - ``best_eval.npz``: the best evaluation episode's path (for the trajectory figure), and
   ``best_model.zip``: the model (no replay buffer) as it was at that evaluation;
+- ``snapshots/episode_<k>.zip``: every ``snapshot_every`` episodes (0: never), the policy as it was
+  (weights only, no optimizer moments), kept for reading the policy over training
+  (``python -m sb3_mpqdpg.diagnostics OUT/.../snapshots/*.zip``);
 - ``tensorboard/``, ``model.zip`` and ``done.json`` at the end;
 - ``run.lock``: held (``flock``) by the process training the run, so that a second ``run`` of the
   spec started beside the first (another shell, another ``--only``) skips the run instead of
@@ -138,6 +141,7 @@ def _train(cfg: RunConfig, out: str | Path) -> dict[str, Any]:
 
     import sb3_mpqdpg  # noqa: F401  (registers the envs)
     from sb3_mpqdpg.common.denormals import flush_denormals
+    from sb3_mpqdpg.common.saving import save_policy_only
     from sb3_mpqdpg.evaluation import run_episode
     from sb3_mpqdpg.zoo import load_hyperparams
 
@@ -153,6 +157,10 @@ def _train(cfg: RunConfig, out: str | Path) -> dict[str, Any]:
     state = json.loads(state_file.read_text()) if state_file.exists() else {"episodes": 0, "wall_time": 0.0, "resumes": 0}
     _truncate_csv(folder / "episodes.csv", EPISODE_FIELDS, state["episodes"])
     _truncate_csv(folder / "eval.csv", EVAL_FIELDS, state["episodes"])
+    snapshots = folder / "snapshots"
+    for path in snapshots.glob("episode_*.zip"):  # taken after the checkpoint: to be taken again
+        if int(path.stem.split("_")[1]) > state["episodes"]:
+            path.unlink()
     _write_json(folder / "config.json", asdict(cfg))
 
     algo = _algo_class(cfg.algo)
@@ -206,6 +214,9 @@ def _train(cfg: RunConfig, out: str | Path) -> dict[str, Any]:
                 return
             if episode % cfg.eval_every == 0 or episode == cfg.episodes:
                 self._evaluate(episode)
+            if cfg.snapshot_every and episode % cfg.snapshot_every == 0:
+                snapshots.mkdir(exist_ok=True)
+                save_policy_only(self.model, snapshots / f"episode_{episode:05d}.zip")
             if episode % cfg.checkpoint_every == 0 or episode == cfg.episodes:  # the last: a run can be extended
                 state["wall_time"] = time.perf_counter() - self.started
                 self.model.save(ckpt / "model.zip")

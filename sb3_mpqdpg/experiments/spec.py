@@ -10,6 +10,7 @@ A spec is a YAML file::
     checkpoint_every: 10       # episodes between checkpoints (model + replay buffer)
     eval_every: 10             # episodes between deterministic evaluations
     eval_episodes: 3           # fixed starts per evaluation
+    snapshot_every: 0          # episodes between policy snapshots (weights only) kept in snapshots/; 0: none
     env_kwargs: {}             # passed to gym.make (e.g. episode_steps for quick tests)
     variants:
       ddpg:      {algo: ddpg_paper, conf: zoo_configs/ddpg_paper.yml}
@@ -57,6 +58,7 @@ class RunConfig:
     eval_episodes: int
     env_kwargs: dict[str, Any] = field(default_factory=dict)
     reward_scale: float = 1.0
+    snapshot_every: int = 0
 
     @property
     def env_id(self) -> str:
@@ -82,6 +84,7 @@ class Spec:
     checkpoint_every: int = 10
     eval_every: int = 10
     eval_episodes: int = 3
+    snapshot_every: int = 0
     env_kwargs: dict[str, Any] = field(default_factory=dict)
     path: Path | None = None
 
@@ -93,7 +96,7 @@ class Spec:
                     out.append(RunConfig(self.name, variant, v["algo"], self._conf(v["conf"]), dict(v.get("hyperparams", {})),
                                          trajectory, int(seed), self.episodes, self.checkpoint_every, self.eval_every,
                                          self.eval_episodes, {**self.env_kwargs, **v.get("env_kwargs", {})},
-                                         float(v.get("reward_scale", 1.0))))  # fmt: skip
+                                         float(v.get("reward_scale", 1.0)), self.snapshot_every))  # fmt: skip
         return out
 
     def _conf(self, conf: str) -> str:
@@ -114,13 +117,15 @@ def load_spec(path: str | Path) -> Spec:
     missing = required - set(raw)
     if missing:
         raise ValueError(f"spec {path}: missing {sorted(missing)}")
-    unknown = set(raw) - required - {"baseline", "checkpoint_every", "eval_every", "eval_episodes", "env_kwargs"}
+    unknown = set(raw) - required - {"baseline", "checkpoint_every", "eval_every", "eval_episodes", "env_kwargs", "snapshot_every"}
     if unknown:
         raise ValueError(f"spec {path}: unknown keys {sorted(unknown)}")
     spec = Spec(path=path, **raw)
     for key in ("episodes", "checkpoint_every", "eval_every", "eval_episodes"):
         if not (isinstance(getattr(spec, key), int) and getattr(spec, key) >= 1):
             raise ValueError(f"spec {path}: {key} must be an integer >= 1")
+    if not (isinstance(spec.snapshot_every, int) and spec.snapshot_every >= 0):
+        raise ValueError(f"spec {path}: snapshot_every must be an integer >= 0 (0: no snapshots)")
     for t in spec.trajectories:
         if t not in TRAJECTORIES:
             raise ValueError(f"spec {path}: trajectory {t!r} is not one of {TRAJECTORIES}")
