@@ -14,7 +14,7 @@ import pytest
 import yaml
 
 from sb3_mpqdpg.experiments import load_spec, markdown_table, report, run_spec, table_rows
-from sb3_mpqdpg.experiments.report import PAPER_TABLE_I
+from sb3_mpqdpg.experiments.report import PAPER_TABLE_I, runs_table
 from sb3_mpqdpg.experiments.runner import episodes_written
 
 REPO = Path(__file__).resolve().parents[1]
@@ -106,6 +106,8 @@ def test_report_statistics_match_a_hand_computation(tmp_path):
     ir = 1 - (-275) / (-650)
     assert f"| mpqdpg-n2 | 2 | 6 | -200.0 | -275.0 | {np.std([-400, -300, -200, -200]):.1f} | {ir:.2f} |" in table
     assert f"{PAPER_TABLE_I['RT1'][2][1]:.2f}" in table  # the paper's R_av for n = 2 beside ours
+    runs = runs_table(spec, out)
+    assert "| RT1/ddpg/seed_1 | 6 | yes | 5 | 0.83 | 0 | - |" in runs  # wall time 5 s over 6 episodes
 
 
 def test_partial_results_are_reported_as_missing(tmp_path):

@@ -20,6 +20,7 @@ curve is "too short" to read.
 from __future__ import annotations
 
 import csv
+import json
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -150,6 +151,33 @@ def flattening_table(spec: Spec, out: Path) -> str:
         fmt = lambda r: "-" if r is None else f"{r:.2f}"  # noqa: E731
         lines.append(f"| {trajectory} | {variant} | {row.episodes} | {fmt(r_train)} | {trend_word(r_train)} | {len(evals)} | "
                      f"{fmt(r_eval)} | {trend_word(r_eval)} |")  # fmt: skip
+    return "\n".join(lines) + "\n"
+
+
+def runs_table(spec: Spec, out: Path) -> str:
+    """Per run that has written episodes: how far it is, its wall time (summed over resumes, from
+    ``episodes.csv``), seconds per episode, resumes, and its best deterministic evaluation."""
+    lines = ["Runs (wall time summed over resumes; s/episode includes the evaluations):", "",
+             "| run | episodes | finished | wall time (s) | s / episode | resumes | best evaluation (episode) |",
+             "|---|---|---|---|---|---|---|"]  # fmt: skip
+    for cfg in spec.runs():
+        folder = cfg.folder(out)
+        path = folder / "episodes.csv"
+        if not path.exists():
+            continue
+        with open(path, newline="") as f:
+            rows = list(csv.DictReader(f))
+        if not rows:
+            continue
+        wall = float(rows[-1]["wall_time"])
+        state_file = folder / "checkpoint" / "state.json"
+        resumes = json.loads(state_file.read_text()).get("resumes", 0) if state_file.exists() else 0
+        best = "-"
+        if (folder / "best_eval.npz").exists():
+            with np.load(folder / "best_eval.npz") as data:
+                best = f"{float(data['eval_reward']):.1f} ({int(data['episode'])})"
+        finished = "yes" if (folder / "done.json").exists() and len(rows) >= cfg.episodes else "no"
+        lines.append(f"| {cfg.name} | {len(rows)} | {finished} | {wall:.0f} | {wall / len(rows):.2f} | {resumes} | {best} |")
     return "\n".join(lines) + "\n"
 
 
@@ -293,6 +321,7 @@ def figures(spec: Spec, out: Path, folder: Path) -> list[Path]:
 def report(spec: Spec, out: Path, figures_folder: Path | None = None) -> str:
     text = f"# {spec.name}: {spec.episodes} episodes, seeds {spec.seeds}\n\n" + markdown_table(spec, out)
     text += "\n" + flattening_table(spec, out)
+    text += "\n" + runs_table(spec, out)
     paths = figures(spec, out, figures_folder or (out / "figures"))
     text += "\nFigures:\n\n" + "\n".join(f"- {p}" for p in paths) + "\n"
     (out / "report.md").write_text(text)
