@@ -2,11 +2,11 @@
 
     python -m sb3_mpqdpg.demo [--timesteps 150000] [--trajectory RT1] [--n-actors 2] [--n-critics 2]
                               [--out demo_output] [--seed 0] [--threads 1] [--resume]
-    python -m sb3_mpqdpg.demo --replay [--trajectory RT1] [--agents trained_agents]    # make demo MODE=replay
+    python -m sb3_mpqdpg.demo --replay [--trajectory RT1] [--agents trained_agents] [--algo mpqdpg]   # make demo MODE=replay
 
-``--replay`` trains nothing: it loads the agent published in ``trained_agents/`` for the trajectory
-(written by ``python -m sb3_mpqdpg.experiments export``), runs it from the fixed start below and
-writes ``OUT/replay_<trajectory>.png``, in seconds.
+``--replay`` trains nothing: it loads the MPQ-DPG agent published in ``trained_agents/`` for the
+trajectory (written by ``python -m sb3_mpqdpg.experiments export``; ``--algo ddpg_paper`` the DDPG
+baseline's), runs it from the fixed start below and writes ``OUT/replay_<trajectory>.png``, in seconds.
 
 Trains ``MPQDPG`` with the paper's hyper-parameters (a progress bar on the terminal, TensorBoard
 logs under ``OUT/tensorboard``; watch with ``tensorboard --logdir OUT/tensorboard``), saves the
@@ -50,6 +50,8 @@ def parse_args(argv=None) -> argparse.Namespace:
     parser.add_argument("--checkpoint-freq", type=int, default=20_000)
     parser.add_argument("--resume", action="store_true", help="continue from the last checkpoint in OUT")
     parser.add_argument("--replay", action="store_true", help="replay the published agent instead of training")
+    parser.add_argument("--algo", default="mpqdpg",
+                        help="--replay: whose published agent (default mpqdpg; ddpg_paper: the DDPG baseline)")  # fmt: skip
     parser.add_argument("--agents", default=str(Path(__file__).resolve().parents[1] / "trained_agents"),
                         help="folder of published agents (for --replay)")
     args = parser.parse_args(argv)
@@ -80,9 +82,9 @@ def replay(args: argparse.Namespace, out: Path) -> dict[str, float]:
     from sb3_mpqdpg.experiments.export import find_agents
 
     env_id = f"RemusTracking-{args.trajectory}-v0"
-    found = find_agents(args.agents, env_id)
+    found = find_agents(args.agents, env_id, algo=args.algo)
     if not found:
-        raise SystemExit(f"no published agent for {env_id} under {args.agents} "
+        raise SystemExit(f"no published {args.algo} agent for {env_id} under {args.agents} "
                          "(write one with `python -m sb3_mpqdpg.experiments export`)")  # fmt: skip
     path = found[0]
     source = yaml.safe_load((path.parent / "source.yml").read_text()) if (path.parent / "source.yml").exists() else {}

@@ -307,7 +307,7 @@ def test_the_best_agent_exports_loads_and_replays(tmp_path, capsys):
     summary = demo.main(["--replay", "--agents", str(agents), "--out", str(tmp_path / "demo")])
     assert (tmp_path / "demo" / "replay_RT1.png").exists() and np.isfinite(summary["total_reward"])
     assert "replaying" in capsys.readouterr().out
-    with pytest.raises(SystemExit, match="no published agent"):
+    with pytest.raises(SystemExit, match="no published mpqdpg agent"):
         demo.main(["--replay", "--trajectory", "RT2", "--agents", str(agents), "--out", str(tmp_path / "demo")])
     with pytest.raises(ValueError, match="not in spec"):
         export_agent(spec, out, "td3", "RT1", agents)
@@ -319,6 +319,16 @@ def test_the_best_agent_exports_loads_and_replays(tmp_path, capsys):
     assert "RemusTracking-RT1-v0_2/RemusTracking-RT1-v0.zip" in (agents / "README.md").read_text()
     with pytest.raises(ValueError, match="exp_id"):
         export_agent(spec, out, "mpqdpg-n2", "RT1", agents, exp_id=0)
+    # the baseline's agent beside it: the demo still replays MPQ-DPG's unless asked for the baseline's
+    baseline = export_agent(spec, out, "ddpg", "RT1", agents)
+    assert baseline == agents / "ddpg_paper" / "RemusTracking-RT1-v0_1" / "RemusTracking-RT1-v0.zip"
+    assert find_agents(agents, "RemusTracking-RT1-v0") == [baseline, path]
+    assert find_agents(agents, "RemusTracking-RT1-v0", algo="mpqdpg") == [path]
+    capsys.readouterr()
+    demo.main(["--replay", "--agents", str(agents), "--out", str(tmp_path / "demo")])
+    assert f"replaying {path}" in capsys.readouterr().out
+    demo.main(["--replay", "--algo", "ddpg_paper", "--agents", str(agents), "--out", str(tmp_path / "demo")])
+    assert f"replaying {baseline}" in capsys.readouterr().out
 
 
 def test_trend_ratio_reads_flat_improving_and_worse_curves():

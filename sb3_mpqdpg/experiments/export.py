@@ -42,13 +42,14 @@ def agent_folder(to: str | Path, algo: str, env_id: str, exp_id: int = AGENT_EXP
     return Path(to) / algo / f"{env_id}_{exp_id}"
 
 
-def find_agents(to: str | Path, env_id: str | None = None, exp_id: int | None = AGENT_EXP_ID) -> list[Path]:
-    """The agents' ``.zip`` files under ``to`` in :func:`agent_folder`'s layout (every algorithm),
-    for ``env_id`` (``None``: every env) and ``exp_id`` (``None``: every id); sorted by path."""
+def find_agents(to: str | Path, env_id: str | None = None, exp_id: int | None = AGENT_EXP_ID,
+                algo: str | None = None) -> list[Path]:  # fmt: skip
+    """The agents' ``.zip`` files under ``to`` in :func:`agent_folder`'s layout, for ``env_id``,
+    ``exp_id`` and ``algo`` (``None``: every env, id, algorithm); sorted by path."""
     found = []
     for folder in sorted(Path(to).glob("*/*_*")):
         env, _, exp = folder.name.rpartition("_")
-        if not exp.isdigit() or env_id not in (None, env) or exp_id not in (None, int(exp)):
+        if not exp.isdigit() or env_id not in (None, env) or exp_id not in (None, int(exp)) or algo not in (None, folder.parent.name):
             continue
         zip_path = agent_folder(to, folder.parent.name, env, int(exp)) / f"{env}.zip"
         if zip_path.exists():
@@ -136,10 +137,11 @@ def write_index(to: str | Path) -> Path:
     to = Path(to)
     lines = ["# Trained agents", "",
              "Written by `python -m sb3_mpqdpg.experiments export SPEC --variant V --trajectory T [--exp-id K]` (do not edit",
-             "by hand: the next export rewrites this file). Experiment id 1 (`ENV_1/`) is the env's published agent;",
-             "replay it with `make demo MODE=replay` (`DEMO_ARGS=\"--trajectory RT2\"`), any of them with",
+             "by hand: the next export rewrites this file). Experiment id 1 (`ALGO/ENV_1/`) is the algorithm's published",
+             "agent for the env; `make demo MODE=replay` replays MPQ-DPG's (`DEMO_ARGS=\"--trajectory RT2\"`; `--algo ddpg_paper`",
+             "the DDPG baseline's); any of them with",
              "`python -m sb3_mpqdpg.zoo enjoy --algo ALGO --env ENV -f trained_agents --exp-id K --no-render`, or",
-             "`python -m sb3_mpqdpg.evaluate PATH.zip los-pid --env ENV`. Fixed start: `envs.trajectories.FIXED_STARTS`.", "",
+             "`python -m sb3_mpqdpg.evaluate ALGO:PATH.zip los-pid --env ENV`. Fixed start: `envs.trajectories.FIXED_STARTS`.", "",
              ("| agent | spec / variant / seed | training episode | best evaluation in training (mean over the run's eval starts) "
               "| fixed-start replay: total reward | RMS error (m) |"),
              "|---|---|---|---|---|---|"]  # fmt: skip
