@@ -11,7 +11,8 @@ Each run writes into its folder ``OUT/<trajectory>/<variant>/seed_<k>/``:
   ``best_model.zip``: the model (no replay buffer) as it was at that evaluation;
 - ``snapshots/episode_<k>.zip``: every ``snapshot_every`` episodes (0: never), the policy as it was
   (weights only, no optimizer moments), kept for reading the policy over training
-  (``python -m sb3_mpqdpg.diagnostics OUT/.../snapshots/*.zip``);
+  (``python -m sb3_mpqdpg.diagnostics --snapshots OUT/<trajectory>/<variant>/seed_<k>``); those taken
+  after the checkpoint a run resumes from are deleted and taken again;
 - ``tensorboard/``, ``model.zip`` and ``done.json`` at the end;
 - ``run.lock``: held (``flock``) by the process training the run, so that a second ``run`` of the
   spec started beside the first (another shell, another ``--only``) skips the run instead of
