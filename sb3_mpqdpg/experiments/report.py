@@ -267,7 +267,7 @@ def figures(spec: Spec, out: Path, folder: Path) -> list[Path]:
                     ax.plot(np.arange(1, row.episodes + 1), _cost(row.per_seed[0]), color=f"C{i}", lw=0.8, label=variant)
                 else:
                     x = np.arange(1, row.episodes + 1)[k - 1 :]
-                    ax.plot(x, _cost(_smooth(row.R, k)), color=f"C{i}", label=f"{variant} ({row.seeds} seeds)")
+                    ax.plot(x, _cost(_smooth(row.R, k)), color=f"C{i}", label=f"{variant} ({row.seeds} seed{'s' if row.seeds != 1 else ''})")
                     ax.fill_between(x, _cost(_smooth(row.per_seed.min(0), k)), _cost(_smooth(row.per_seed.max(0), k)), color=f"C{i}", alpha=0.15)
             ax.set(xlabel="episode", ylabel="cost = -total reward (log)", yscale="log",
                    title=f"{trajectory}: " + ("one learning trial (seed of the first run)" if per_trial else f"average total reward, {k}-episode moving mean, min-max over seeds"))  # fmt: skip
