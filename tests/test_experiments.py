@@ -204,6 +204,15 @@ def test_a_run_another_process_is_training_is_skipped_not_written_into(tmp_path,
         assert [r["run"]["variant"] for r in results] == [free.variant]
         assert f"skipped {busy.name}" in capsys.readouterr().err
         assert not (folder / "episodes.csv").exists()  # nothing written into the busy run
+        import ray
+
+        ray.init(num_cpus=1, include_dashboard=False, log_to_driver=False)
+        try:  # on Ray, the task's RunLockedError comes back through ray.get
+            assert [r["run"]["variant"] for r in run_spec(spec, out)] == [free.variant]
+        finally:
+            ray.shutdown()
+        assert f"skipped {busy.name}: {folder} is being run by another process (pid {holder.pid})" in capsys.readouterr().err
+        assert not (folder / "episodes.csv").exists()
     finally:
         holder.kill()
         holder.wait()

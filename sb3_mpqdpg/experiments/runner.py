@@ -294,19 +294,12 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
         bar.write(f"skipped {cfg.name}: {error}", file=sys.stderr)
         bar.update(1)
 
-    for cfg in list(todo):
-        try:
-            with run_lock(cfg.folder(out)):
-                pass
-        except RunLockedError as error:
-            todo.remove(cfg)
-            skip(cfg, error)
     if executor == "serial":
         for cfg in todo:
             bar.set_postfix(running=cfg.name)
             try:
                 results.append(run_one(cfg, out))
-            except RunLockedError as error:  # taken since the check above
+            except RunLockedError as error:
                 skip(cfg, error)
                 continue
             bar.update(1)
