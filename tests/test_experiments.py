@@ -110,6 +110,24 @@ def test_report_statistics_match_a_hand_computation(tmp_path):
     assert "| RT1/ddpg/seed_1 | 6 | yes | 5 | 0.83 | 0 | - |" in runs  # wall time 5 s over 6 episodes
 
 
+def test_ir_is_also_given_on_the_seeds_both_rows_hold(tmp_path):
+    spec = load_spec(write_spec(tmp_path, name="paired", episodes=3))
+    out = tmp_path / "out"
+    rewards = {("ddpg", 0): [-90, -60, -60], ("ddpg", 1): [-30, -20, -20], ("mpqdpg-n2", 0): [-90, -30, -30],
+               ("mpqdpg-n2", 1): [-50]}  # fmt: skip
+    for cfg in spec.runs():
+        folder = cfg.folder(out)
+        folder.mkdir(parents=True)
+        r = rewards[(cfg.variant, cfg.seed)]
+        (folder / "episodes.csv").write_text("episode,timesteps,total_reward,rms_error,wall_time\n"
+                                             + "".join(f"{i + 1},{50 * (i + 1)},{x},1,{i}\n" for i, x in enumerate(r)))  # fmt: skip
+        (folder / "done.json").write_text("{}")
+    # windows = episodes 2..3; DDPG (both seeds) R = [-60, -40, -40]: R_av -40, on seed 0 -60; n = 2 (seed 0 only) -30
+    table = markdown_table(spec, out)
+    assert "| mpqdpg-n2 | 1 | 3 | -30.0 | -30.0 | 0.0 | 0.25 (0.50 on seed 0) |" in table  # 1 - 30/40, 1 - 30/60
+    assert "RT1/mpqdpg-n2/seed_1: 1 of 3 episodes (not in the table)" in table
+
+
 def test_partial_results_are_reported_as_missing(tmp_path):
     spec = load_spec(write_spec(tmp_path, name="partial", episodes=6, extra_variant=False))
     cfg = spec.runs()[0]

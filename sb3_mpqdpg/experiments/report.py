@@ -7,7 +7,8 @@ IR_n = 1 - R_av(n) / R_av(baseline). A row holds the seeds that have finished al
 episodes; a variant none of whose seeds has finished yet shows its partial seeds, cut to the episodes
 they all have (its "episodes" column then reads fewer than the spec's). Partial seeds left out of a
 row are listed under "Missing or unfinished" as such, so a seed still running never shortens the
-window of the finished ones.
+window of the finished ones. Where a row and the baseline's hold different seeds, IR_n is also given
+on the seeds they share, in brackets ("-3.36 (-1.20 on seed 0)").
 
 Whether a curve has flattened (ours; the paper shows it only by its figures): the median cost
 (-R) of the last fifth of the episodes over the median cost of the fifth before it
@@ -85,6 +86,7 @@ class Row:
     episodes: int
     R: np.ndarray  # [episodes] seed-averaged total reward
     per_seed: np.ndarray  # [seeds, episodes]
+    seed_ids: tuple[int, ...] = ()  # the seeds of per_seed, in order
 
     @property
     def window(self) -> np.ndarray:
@@ -102,6 +104,13 @@ class Row:
     def std(self) -> float:
         return float(self.window.std())
 
+    def on_seeds(self, seeds: set[int]) -> "Row":
+        """The row recomputed over those of its seeds in ``seeds``."""
+        keep = [i for i, k in enumerate(self.seed_ids) if k in seeds]
+        per_seed = self.per_seed[keep]
+        return Row(self.variant, self.trajectory, len(keep), self.episodes, per_seed.mean(axis=0), per_seed,
+                   tuple(self.seed_ids[i] for i in keep))  # fmt: skip
+
 
 def table_rows(spec: Spec, out: Path) -> tuple[dict[tuple[str, str], Row], list[str]]:
     """Rows per (trajectory, variant) from the runs' CSVs, and what is missing."""
@@ -116,12 +125,12 @@ def table_rows(spec: Spec, out: Path) -> tuple[dict[tuple[str, str], Row], list[
             if not full or not (cfg.folder(out) / "done.json").exists():
                 left_out = " (not in the table)" if any(complete) and not full and len(s) else ""
                 missing.append(f"{cfg.name}: {len(s)} of {cfg.episodes} episodes{left_out}")
-        series = [s for s, full in zip(series, complete) if full] if any(complete) else [s for s in series if len(s)]
-        if not series:
+        kept = [(s, cfg.seed) for s, cfg, full in zip(series, cfgs, complete) if (full if any(complete) else len(s))]
+        if not kept:
             continue
-        n = min(len(s) for s in series)
-        per_seed = np.stack([s[:n] for s in series])
-        rows[key] = Row(key[1], key[0], len(series), n, per_seed.mean(axis=0), per_seed)
+        n = min(len(s) for s, _ in kept)
+        per_seed = np.stack([s[:n] for s, _ in kept])
+        rows[key] = Row(key[1], key[0], len(kept), n, per_seed.mean(axis=0), per_seed, tuple(k for _, k in kept))
     return rows, missing
 
 
@@ -211,10 +220,15 @@ def markdown_table(spec: Spec, out: Path) -> str:
             if row is None:
                 continue
             ir = improvement_rate(row, base) if variant != spec.baseline else None
+            ir_text = "-" if ir is None else f"{ir:.2f}"
+            common = set(row.seed_ids) & set(base.seed_ids) if base is not None else set()
+            if ir is not None and common and set(row.seed_ids) != set(base.seed_ids) and base.episodes == row.episodes:
+                paired = improvement_rate(row.on_seeds(common), base.on_seeds(common))  # the same seeds on both sides
+                ir_text += f" ({paired:.2f} on seed{'s' if len(common) > 1 else ''} {', '.join(map(str, sorted(common)))})"
             paper = PAPER_TABLE_I[trajectory].get(_paper_key(spec, variant))
             p = ["-"] * 4 if paper is None else [f"{v:.2f}" if v is not None else "-" for v in paper]
             lines.append(f"| {variant} | {row.seeds} | {row.episodes} | {row.R_best:.1f} | {row.R_av:.1f} | {row.std:.1f} | "
-                         f"{'-' if ir is None else f'{ir:.2f}'} | {' | '.join(p)} |")  # fmt: skip
+                         f"{ir_text} | {' | '.join(p)} |")  # fmt: skip
         lines.append("")
     if missing:
         lines += ["Missing or unfinished:", ""] + [f"- {m}" for m in missing] + [""]
