@@ -36,6 +36,7 @@ import sb3_mpqdpg  # noqa: F401  (registers the env ids)
 from envs.trajectories import FIXED_STARTS, PAPER_FIXED_START
 from sb3_mpqdpg.evaluate import load_model, parse_start, split_label
 from sb3_mpqdpg.evaluation import run_episode
+from sb3_mpqdpg.experiments.runner import find_snapshots
 from sb3_mpqdpg.mpqdpg.mpqdpg import SATURATION_LEVEL
 
 
@@ -102,7 +103,7 @@ def over_training(run_folder: str | Path, start: dict | str | None = "fixed", sa
     if not config_file.exists():
         raise ValueError(f"{run_folder} is not an experiment run folder (no config.json)")
     config = json.loads(config_file.read_text())
-    snapshots = sorted((run_folder / "snapshots").glob("episode_*.zip"))
+    snapshots = find_snapshots(run_folder)
     if not snapshots:
         raise ValueError(f"{run_folder} has no snapshots/episode_<k>.zip (run its spec with snapshot_every > 0)")
     env_id = f"RemusTracking-{config['trajectory']}-v0"
@@ -112,11 +113,11 @@ def over_training(run_folder: str | Path, start: dict | str | None = "fixed", sa
     lines = [f"### {config['trajectory']} / {config['variant']} / seed {config['seed']}", "",
              f"(own episode from {where}; saturated: tanh output beyond +-{SATURATION_LEVEL})", "",
              "| episode | actors' saturation, thrust/rudder % (per actor) | policy rudder range |", "|---|---|---|"]  # fmt: skip
-    for path in snapshots:
+    for episode, path in snapshots:
         rows = diagnose(f"{config['algo']}:{path}", env_id, start, samples, seed)["own episode"]
         actors = ", ".join(f"{100 * r['saturated'][0]:.0f}/{100 * r['saturated'][1]:.0f}" for r in rows[:-1] or rows)
         policy = rows[-1]
-        lines.append(f"| {int(path.stem.split('_')[1])} | {actors} | [{policy['low'][1]:+.2f}, {policy['high'][1]:+.2f}] |")
+        lines.append(f"| {episode} | {actors} | [{policy['low'][1]:+.2f}, {policy['high'][1]:+.2f}] |")
     return "\n".join(lines)
 
 

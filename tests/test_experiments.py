@@ -89,7 +89,7 @@ def test_report_statistics_match_a_hand_computation(tmp_path):
             w.writerow(["episode", "timesteps", "total_reward", "rms_error", "wall_time"])
             for i, r in enumerate(rewards[(cfg.variant, cfg.seed)]):
                 w.writerow([i + 1, 50 * (i + 1), r, 1.0, i])
-        (folder / "done.json").write_text("{}")
+        (folder / "done.json").write_text(json.dumps({"episodes": 6}))  # as the runner writes it
     rows, missing = table_rows(spec, out)
     assert missing == []
     # by hand: R = seed mean; window = episodes 3..6 (the last two-thirds of 6)

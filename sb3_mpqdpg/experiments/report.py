@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
+from sb3_mpqdpg.experiments.runner import is_finished
 from sb3_mpqdpg.experiments.spec import RunConfig, Spec
 
 #: Table I of the paper: (R_best, R_av, STD-DEV_R, IR_n) per trajectory and algorithm.
@@ -104,7 +105,7 @@ class Row:
     def std(self) -> float:
         return float(self.window.std())
 
-    def on_seeds(self, seeds: set[int]) -> "Row":
+    def on_seeds(self, seeds: set[int]) -> Row:
         """The row recomputed over those of its seeds in ``seeds``."""
         keep = [i for i, k in enumerate(self.seed_ids) if k in seeds]
         per_seed = self.per_seed[keep]
@@ -134,14 +135,13 @@ def table_rows(spec: Spec, out: Path) -> tuple[dict[tuple[str, str], Row], list[
     return rows, missing
 
 
-def eval_curve(spec: Spec, out: Path, trajectory: str, variant: str) -> tuple[np.ndarray, np.ndarray]:
-    """Evaluation episodes all the row's seeds have reached (the finished seeds, if any has finished:
-    as :func:`table_rows`), and the seed-averaged evaluation reward there."""
-    cfgs = [c for c in spec.runs() if c.trajectory == trajectory and c.variant == variant]
+def eval_curve(spec: Spec, out: Path, row: Row) -> tuple[np.ndarray, np.ndarray]:
+    """Evaluation episodes all the seeds of ``row`` (:func:`table_rows`) have reached, and the
+    seed-averaged evaluation reward there."""
+    cfgs = [c for c in spec.runs() if c.trajectory == row.trajectory and c.variant == row.variant and c.seed in row.seed_ids]
     curves = [read_eval(c.folder(out)) for c in cfgs]
     curves = [(e[e <= c.episodes], r[e <= c.episodes]) for (e, r), c in zip(curves, cfgs)]
-    finished = [c for c, cfg in zip(curves, cfgs) if len(c[0]) and c[0][-1] == cfg.episodes]
-    curves = finished or [c for c in curves if len(c[0])]
+    curves = [c for c in curves if len(c[0])]
     if not curves:
         return np.zeros(0), np.zeros(0)
     n = min(len(c[0]) for c in curves)
@@ -155,7 +155,7 @@ def flattening_table(spec: Spec, out: Path) -> str:
              "| trajectory | variant | episodes | training R: ratio | reading | evaluations | eval: ratio | reading |",
              "|---|---|---|---|---|---|---|---|"]  # fmt: skip
     for (trajectory, variant), row in rows.items():
-        _, evals = eval_curve(spec, out, trajectory, variant)
+        _, evals = eval_curve(spec, out, row)
         r_train, r_eval = trend_ratio(row.R), trend_ratio(evals)
         fmt = lambda r: "-" if r is None else f"{r:.2f}"  # noqa: E731
         lines.append(f"| {trajectory} | {variant} | {row.episodes} | {fmt(r_train)} | {trend_word(r_train)} | {len(evals)} | "
@@ -185,7 +185,7 @@ def runs_table(spec: Spec, out: Path) -> str:
         if (folder / "best_eval.npz").exists():
             with np.load(folder / "best_eval.npz") as data:
                 best = f"{float(data['eval_reward']):.1f} ({int(data['episode'])})"
-        finished = "yes" if (folder / "done.json").exists() and len(rows) >= cfg.episodes else "no"
+        finished = "yes" if is_finished(cfg, out) else "no"
         lines.append(f"| {cfg.name} | {len(rows)} | {finished} | {wall:.0f} | {wall / len(rows):.2f} | {resumes} | {best} |")
     return "\n".join(lines) + "\n"
 

@@ -118,6 +118,17 @@ def run_lock(folder: Path):
             fcntl.flock(f, fcntl.LOCK_UN)
 
 
+def snapshot_path(folder: Path, episode: int) -> Path:
+    """Where the runner keeps a run's policy snapshot of ``episode``."""
+    return Path(folder) / "snapshots" / f"episode_{episode:05d}.zip"
+
+
+def find_snapshots(folder: str | Path) -> list[tuple[int, Path]]:
+    """A run's policy snapshots as ``(episode, path)``, by episode."""
+    found = [(int(p.stem.rpartition("_")[2]), p) for p in (Path(folder) / "snapshots").glob("episode_*.zip")]
+    return sorted(found)
+
+
 def is_finished(cfg: RunConfig, out: str | Path) -> bool:
     """Has the run written ``done.json`` for ``cfg.episodes`` (or more, or with no checkpoint to extend)?"""
     folder = cfg.folder(Path(out))
@@ -158,9 +169,8 @@ def _train(cfg: RunConfig, out: str | Path) -> dict[str, Any]:
     state = json.loads(state_file.read_text()) if state_file.exists() else {"episodes": 0, "wall_time": 0.0, "resumes": 0}
     _truncate_csv(folder / "episodes.csv", EPISODE_FIELDS, state["episodes"])
     _truncate_csv(folder / "eval.csv", EVAL_FIELDS, state["episodes"])
-    snapshots = folder / "snapshots"
-    for path in snapshots.glob("episode_*.zip"):  # taken after the checkpoint: to be taken again
-        if int(path.stem.split("_")[1]) > state["episodes"]:
+    for episode, path in find_snapshots(folder):  # taken after the checkpoint: to be taken again
+        if episode > state["episodes"]:
             path.unlink()
     _write_json(folder / "config.json", asdict(cfg))
 
@@ -216,8 +226,9 @@ def _train(cfg: RunConfig, out: str | Path) -> dict[str, Any]:
             if episode % cfg.eval_every == 0 or episode == cfg.episodes:
                 self._evaluate(episode)
             if cfg.snapshot_every and episode % cfg.snapshot_every == 0:
-                snapshots.mkdir(exist_ok=True)
-                save_policy_only(self.model, snapshots / f"episode_{episode:05d}.zip")
+                path = snapshot_path(folder, episode)
+                path.parent.mkdir(exist_ok=True)
+                save_policy_only(self.model, path)
             if episode % cfg.checkpoint_every == 0 or episode == cfg.episodes:  # the last: a run can be extended
                 state["wall_time"] = time.perf_counter() - self.started
                 self.model.save(ckpt / "model.zip")
