@@ -200,6 +200,60 @@ def test_a_finished_run_is_extended_when_the_spec_asks_for_more_episodes(tmp_pat
     assert rows[:3] == first and [int(r["timesteps"]) for r in rows] == [50 * i for i in range(1, 6)]
 
 
+def test_a_run_past_its_deadline_stops_at_a_checkpoint_and_resumes_from_it(tmp_path):
+    from sb3_mpqdpg.experiments import run_one
+
+    out = tmp_path / "out"
+    spec = load_spec(write_spec(tmp_path, name="deadline", episodes=6, seeds="[0]", extra_variant=False, checkpoint_every=2))
+    (cfg,) = spec.runs()
+    folder = cfg.folder(out)
+    stopped = run_one(cfg, out, deadline=time.time())  # already past: trains to its first checkpoint
+    assert stopped["stopped"] and stopped["episodes"] == 2 and stopped["timesteps"] == 100
+    assert json.loads((folder / "checkpoint" / "state.json").read_text())["episodes"] == 2
+    assert [int(r["episode"]) for r in read_rows(folder / "episodes.csv")] == [1, 2]
+    assert not (folder / "done.json").exists() and not (folder / "model.zip").exists()
+    first = read_rows(folder / "episodes.csv")
+
+    (result,) = run_spec(spec, out, executor="serial")  # no limit: goes on from the checkpoint
+    rows = read_rows(folder / "episodes.csv")
+    assert result["episodes"] == 6 and result["resumes"] == 1 and "stopped" not in result
+    assert rows[:2] == first and [int(r["timesteps"]) for r in rows] == [50 * i for i in range(1, 7)]
+
+
+def test_no_run_starts_after_the_time_limit(tmp_path, capsys):
+    import ray
+
+    spec = load_spec(write_spec(tmp_path, name="late", episodes=2, seeds="[0]"))
+    out = tmp_path / "out"
+    assert run_spec(spec, out, executor="serial", time_limit=0) == []
+    ray.init(num_cpus=1, include_dashboard=False, log_to_driver=False)
+    try:
+        assert run_spec(spec, out, time_limit=0) == []
+    finally:
+        ray.shutdown()
+    err = capsys.readouterr().err
+    for cfg in spec.runs():
+        assert err.count(f"not started {cfg.name}: the time limit has passed") == 2
+        assert not (cfg.folder(out) / "episodes.csv").exists()
+    with pytest.raises(ValueError, match="time_limit"):
+        run_spec(spec, out, executor="serial", time_limit=-1)
+
+
+def test_time_limit_durations_on_the_command_line(tmp_path, capsys):
+    from sb3_mpqdpg.experiments.__main__ import main, parse_duration
+
+    assert [parse_duration(t) for t in ("5400", "5400s", "90m", "1.5h", "2h30m", "1h1m1s")] == [5400, 5400, 5400, 5400, 9000, 3661]
+    for bad in ("", "1d", "-5", "h", "90 minutes"):
+        with pytest.raises(ValueError, match="--time-limit"):
+            parse_duration(bad)
+    spec_path = write_spec(tmp_path, name="cli", episodes=1, seeds="[0]")
+    with pytest.raises(SystemExit):
+        main(["run", str(spec_path), "--out", str(tmp_path / "out"), "--time-limit", "1d"])
+    assert "--time-limit: '1d' is not a duration" in capsys.readouterr().err
+    main(["run", str(spec_path), "--out", str(tmp_path / "out"), "--executor", "serial", "--time-limit", "0"])
+    assert "0 runs finished (2 in the spec)" in capsys.readouterr().out
+
+
 @pytest.mark.skipif(sys.platform == "win32", reason="runs are locked with fcntl.flock")
 def test_a_run_another_process_is_training_is_skipped_not_written_into(tmp_path, capsys):
     from sb3_mpqdpg.experiments import RunLockedError, run_one

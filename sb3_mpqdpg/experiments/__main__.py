@@ -3,6 +3,7 @@
     python -m sb3_mpqdpg.experiments run experiments/publish.yml            # on this machine, one run per core
     python -m sb3_mpqdpg.experiments run experiments/publish.yml --address auto   # on an existing Ray cluster
     python -m sb3_mpqdpg.experiments run experiments/publish.yml --only 'RT2/*/seed_0'   # a part first
+    python -m sb3_mpqdpg.experiments run experiments/publish.yml --time-limit 2h30m   # then stop at checkpoints
     python -m sb3_mpqdpg.experiments report experiments/publish.yml
     python -m sb3_mpqdpg.experiments export experiments/publish.yml --variant mpqdpg-n4 --trajectory RT1
 
@@ -16,6 +17,7 @@ long runs survive a fresh checkout). A second ``run`` skips finished runs and re
 from __future__ import annotations
 
 import argparse
+import re
 from pathlib import Path
 
 from sb3_mpqdpg.experiments.export import export_agent
@@ -26,6 +28,15 @@ from sb3_mpqdpg.experiments.spec import load_spec
 
 def default_out(name: str) -> Path:
     return Path.home() / "sb3_mpqdpg_results" / name
+
+
+def parse_duration(text: str) -> float:
+    """Seconds in ``"5400"``, ``"5400s"``, ``"90m"``, ``"2h30m"`` or ``"1.5h"``."""
+    match = re.fullmatch(r"(?:(\d+(?:\.\d*)?)h)?(?:(\d+(?:\.\d*)?)m)?(?:(\d+(?:\.\d*)?)s?)?", text.strip())
+    if not text.strip() or match is None:
+        raise ValueError(f"--time-limit: {text!r} is not a duration such as 5400, 90m, 2h30m or 1.5h")
+    hours, minutes, seconds = (float(g) if g else 0.0 for g in match.groups())
+    return 3600 * hours + 60 * minutes + seconds
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -39,6 +50,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--figures", default=None, help="where report writes its figures (default OUT/figures)")
     parser.add_argument("--only", action="append", default=None, metavar="PATTERN",
                         help="run: only the runs named like PATTERN (TRAJECTORY/VARIANT/seed_K, shell wildcards; repeatable)")
+    parser.add_argument("--time-limit", default=None, metavar="DURATION",
+                        help="run: stop each run at its first checkpoint after DURATION (5400, 90m, 2h30m) and "
+                        "start no run after it; a later run resumes them")  # fmt: skip
     parser.add_argument("--variant", default=None, help="export: the variant whose best agent to write")
     parser.add_argument("--trajectory", default=None, help="export: RT1 or RT2")
     parser.add_argument("--to", default="trained_agents", help="export: the agents folder (default trained_agents)")
@@ -54,7 +68,9 @@ def main(argv: list[str] | None = None) -> None:
     out = Path(args.out) if args.out else default_out(spec.name)
     if args.command == "run":
         try:
-            results = run_spec(spec, out, address=args.address, num_cpus=args.num_cpus, executor=args.executor, only=args.only)
+            time_limit = None if args.time_limit is None else parse_duration(args.time_limit)
+            results = run_spec(spec, out, address=args.address, num_cpus=args.num_cpus, executor=args.executor,
+                               only=args.only, time_limit=time_limit)  # fmt: skip
         except ValueError as exc:
             parser.error(str(exc))
         print(f"{len(results)} runs finished ({len(spec.runs())} in the spec); results in {out}")

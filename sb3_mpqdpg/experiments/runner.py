@@ -20,6 +20,10 @@ Each run writes into its folder ``OUT/<trajectory>/<variant>/seed_<k>/``:
   ``fcntl`` is missing (Windows) or the filesystem ignores ``flock`` (some network mounts), runs
   are not locked.
 
+A run given a ``deadline`` (``run --time-limit``: a batch job's wall-time limit, a session's end)
+stops at its first checkpoint past it, writing neither ``model.zip`` nor ``done.json``, and the spec's
+runs not started by then are left for the next ``run``.
+
 A second ``run`` skips runs with ``done.json`` and resumes the others from their last checkpoint,
 dropping CSV rows written after it. A finished run keeps its final checkpoint, so raising the spec's
 ``episodes`` extends it (a curve that has not flattened yet goes on where it stopped). (A resumed run continues from the checkpoint's model, optimizer,
@@ -138,14 +142,23 @@ def is_finished(cfg: RunConfig, out: str | Path) -> bool:
     return episodes >= cfg.episodes or not (folder / "checkpoint" / "state.json").exists()
 
 
-def run_one(cfg: RunConfig, out: str | Path) -> dict[str, Any]:
+def run_one(cfg: RunConfig, out: str | Path, deadline: float | None = None) -> dict[str, Any]:
     """Train one run to ``cfg.episodes`` episodes, resuming from its checkpoint if there is one
-    (:class:`RunLockedError` if another process is training it)."""
+    (:class:`RunLockedError` if another process is training it), and return ``done.json``'s summary.
+
+    ``deadline`` (a :func:`time.time`): the run stops at its first checkpoint at or past it (it
+    always trains to one) and returns the summary with ``"stopped": True``, leaving no ``done.json``.
+    """
     with run_lock(cfg.folder(Path(out))):
-        return _train(cfg, out)
+        return _train(cfg, out, deadline)
 
 
-def _train(cfg: RunConfig, out: str | Path) -> dict[str, Any]:
+def _summary(cfg: RunConfig, state: dict, timesteps: int, wall_time: float, **extra: Any) -> dict[str, Any]:
+    return {"run": asdict(cfg), "episodes": state["episodes"], "timesteps": timesteps, "wall_time": wall_time,
+            "resumes": state["resumes"], **extra}  # fmt: skip
+
+
+def _train(cfg: RunConfig, out: str | Path, deadline: float | None = None) -> dict[str, Any]:
     import gymnasium as gym
     import torch as th
     from stable_baselines3.common.callbacks import BaseCallback
@@ -200,8 +213,11 @@ def _train(cfg: RunConfig, out: str | Path) -> dict[str, Any]:
             self.errors: list[float] = []
             self.best = float(np.load(best_file)["eval_reward"]) if best_file.exists() else -math.inf
             self.finished: int | None = None
+            self.stopped = False  # checkpointed past the deadline
 
         def _on_step(self) -> bool:
+            if self.stopped:  # before this step's transition is stored: the checkpoint holds the run as it is
+                return False
             info = self.locals["infos"][0]
             if "tracking_error_norm" in info:
                 self.errors.append(info["tracking_error_norm"])
@@ -234,6 +250,8 @@ def _train(cfg: RunConfig, out: str | Path) -> dict[str, Any]:
                 self.model.save(ckpt / "model.zip")
                 self.model.save_replay_buffer(ckpt / "replay_buffer.pkl")
                 _write_json(state_file, state)
+                self.checkpointed_timesteps = self.num_timesteps
+                self.stopped = deadline is not None and time.time() >= deadline and episode < cfg.episodes
 
         def _evaluate(self, episode: int) -> None:
             records = [run_episode(self.model, eval_env, seed=s if isinstance(s, int) else 0,
@@ -249,16 +267,25 @@ def _train(cfg: RunConfig, out: str | Path) -> dict[str, Any]:
                 np.savez(best_file, eval_reward=reward, episode=episode, state=first.state, reference=first.reference, t=first.t)
 
     remaining = cfg.episodes * steps_per_episode - model.num_timesteps
+    recorder = Recorder()
     with flush_denormals(True):
         if remaining > 0:
-            model.learn(remaining, callback=Recorder(), reset_num_timesteps=not resumed, tb_log_name="run", log_interval=10)
+            model.learn(remaining, callback=recorder, reset_num_timesteps=not resumed, tb_log_name="run", log_interval=10)
+    if getattr(recorder, "stopped", False):
+        return _summary(cfg, state, recorder.checkpointed_timesteps, state["wall_time"], stopped=True)
     model.save(folder / "model.zip")
     with open(folder / "episodes.csv", newline="") as f:
         rows = list(csv.DictReader(f))
-    summary = {"run": asdict(cfg), "episodes": state["episodes"], "timesteps": model.num_timesteps,
-               "wall_time": float(rows[-1]["wall_time"]) if rows else 0.0, "resumes": state["resumes"]}  # fmt: skip
+    summary = _summary(cfg, state, model.num_timesteps, float(rows[-1]["wall_time"]) if rows else 0.0)
     _write_json(done_file, summary)
     return summary
+
+
+def _run_unless_late(cfg: RunConfig, out: str | Path, deadline: float | None) -> dict[str, Any] | None:
+    """:func:`run_one`, or ``None`` without starting where ``deadline`` has passed (a run queued on Ray)."""
+    if deadline is not None and time.time() >= deadline:
+        return None
+    return run_one(cfg, out, deadline)
 
 
 def episodes_written(runs: list[RunConfig], out: Path) -> int:
@@ -284,15 +311,20 @@ def select_runs(spec: Spec, only: list[str] | None = None) -> list[RunConfig]:
 
 
 def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: int | None = None,
-             executor: str = "ray", only: list[str] | None = None) -> list[dict[str, Any]]:  # fmt: skip
+             executor: str = "ray", only: list[str] | None = None, time_limit: float | None = None) -> list[dict[str, Any]]:  # fmt: skip
     """Run every run of ``spec`` not finished yet: on Ray (local by default, ``address`` for a cluster)
-    or one after the other in this process (``executor="serial"``). A progress bar shows runs done and
-    running, and the training episodes written over all the spec's episodes. ``only`` (shell patterns
-    such as ``"RT2/*/seed_0"``) runs a part of the spec first; the report always covers the whole spec.
-    Runs another process is training (``run.lock`` held) are skipped with a message and left out of
-    the results."""
+    or one after the other in this process (``executor="serial"``), and return the finished runs'
+    summaries. A progress bar shows runs done and running, and the training episodes written over all
+    the spec's episodes. ``only`` (shell patterns such as ``"RT2/*/seed_0"``) runs a part of the spec
+    first; the report always covers the whole spec. Runs another process is training (``run.lock``
+    held) are skipped with a message and left out of the results. ``time_limit`` (seconds from now):
+    runs still training then stop at their next checkpoint, runs not started by then do not start
+    (each is named in a message); a later ``run`` goes on with them."""
     from tqdm import tqdm
 
+    if time_limit is not None and not (isinstance(time_limit, (int, float)) and time_limit >= 0):
+        raise ValueError(f"time_limit must be a number of seconds >= 0, got {time_limit!r}")
+    deadline = None if time_limit is None else time.time() + time_limit
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     runs = select_runs(spec, only)
@@ -305,15 +337,23 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
         bar.write(f"skipped {cfg.name}: {error}", file=sys.stderr)
         bar.update(1)
 
+    def collect(cfg: RunConfig, result: dict[str, Any] | None) -> None:
+        if result is None:
+            bar.write(f"not started {cfg.name}: the time limit has passed", file=sys.stderr)
+        elif result.get("stopped"):
+            bar.write(f"stopped {cfg.name} at its checkpoint of episode {result['episodes']} (time limit); "
+                      "a later run resumes it", file=sys.stderr)  # fmt: skip
+        else:
+            results.append(result)
+            bar.update(1)
+
     if executor == "serial":
         for cfg in todo:
             bar.set_postfix(running=cfg.name)
             try:
-                results.append(run_one(cfg, out))
+                collect(cfg, _run_unless_late(cfg, out, deadline))
             except RunLockedError as error:
                 skip(cfg, error)
-                continue
-            bar.update(1)
         bar.close()
         return results
     if executor != "ray":
@@ -325,8 +365,8 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
             ray.init(address=address, log_to_driver=False)
         else:
             ray.init(num_cpus=num_cpus or os.cpu_count(), include_dashboard=False, log_to_driver=False)
-    remote = ray.remote(num_cpus=1, max_retries=0)(run_one)
-    pending = {remote.remote(cfg, str(out.resolve())): cfg for cfg in todo}
+    remote = ray.remote(num_cpus=1, max_retries=0)(_run_unless_late)
+    pending = {remote.remote(cfg, str(out.resolve()), deadline): cfg for cfg in todo}
     total_episodes = sum(cfg.episodes for cfg in runs)
     while pending:
         bar.set_postfix(running=len(pending), episodes=f"{episodes_written(runs, out)}/{total_episodes}")
@@ -334,10 +374,8 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
         for ref in ready:
             cfg = pending.pop(ref)
             try:
-                results.append(ray.get(ref))
+                collect(cfg, ray.get(ref))
             except RunLockedError as error:  # Ray re-raises a task's exception as a subclass of its type
                 skip(cfg, error)
-                continue
-            bar.update(1)
     bar.close()
     return results
