@@ -4,14 +4,18 @@
 #   learned from a last layer initialised at +-3e-3 (the totals stay reported in the paper's units);
 # - OU noise with SB3's dt = 1e-2 (a slowly drifting process) instead of the DDPG paper's dt = 1;
 # - a position box of +-60 m instead of +-30 m, so that a vehicle far off the path is not clipped.
+# 1000 episodes, as publish.yml (Table I's budget and window), so that each lever's row stands beside
+# the paper-faithful rows over the same episodes; the pilot showed MPQ-DPG n = 2 still coming down at 600.
+# The ddpg / mpqdpg-n2 rows are publish.yml's runs of the same configuration (their folders copied in).
 name: learns_better
-episodes: 600
+episodes: 1000
 seeds: [0, 1, 2]
 trajectories: [RT1]
 baseline: ddpg
 checkpoint_every: 10
 eval_every: 10
 eval_episodes: 3
+snapshot_every: 100     # as publish.yml, for `diagnostics --snapshots`
 variants:
   ddpg: {algo: ddpg_paper, conf: zoo_configs/ddpg_paper.yml}
   mpqdpg-n2: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml}
