@@ -128,6 +128,26 @@ def test_ir_is_also_given_on_the_seeds_both_rows_hold(tmp_path):
     assert "RT1/mpqdpg-n2/seed_1: 1 of 3 episodes (not in the table)" in table
 
 
+def test_a_variant_may_run_longer_than_the_spec_and_is_windowed_on_its_own_episodes(tmp_path):
+    path = write_spec(tmp_path, name="longer", episodes=3, seeds="[0]")
+    mpq = "n_critics: 2, policy_kwargs: {net_arch: [8, 8]}, learning_starts: 30}"
+    path.write_text(path.read_text().replace(mpq + "}", mpq + ", episodes: 6}"))  # the n = 2 variant only
+    spec = load_spec(path)
+    assert {cfg.variant: cfg.episodes for cfg in spec.runs()} == {"ddpg": 3, "mpqdpg-n2": 6}
+    out = tmp_path / "out"
+    rewards = {"ddpg": [-90, -60, -30], "mpqdpg-n2": [-900, -600, -300, -200, -100, -100]}
+    for cfg in spec.runs():
+        folder = cfg.folder(out)
+        folder.mkdir(parents=True)
+        (folder / "episodes.csv").write_text("episode,timesteps,total_reward,rms_error,wall_time\n"
+                                             + "".join(f"{i + 1},{50 * (i + 1)},{x},1,{i}\n" for i, x in enumerate(rewards[cfg.variant])))  # fmt: skip
+        (folder / "done.json").write_text(json.dumps({"episodes": cfg.episodes}))
+    # DDPG: window 2..3, R_av -45; n = 2: window 3..6, R_av -175, IR 1 - 175/45
+    table = markdown_table(spec, out)
+    assert "| ddpg | 1 | 3 | -30.0 | -45.0 |" in table
+    assert f"| mpqdpg-n2 | 1 | 6 | -100.0 | -175.0 | {np.std([-300, -200, -100, -100]):.1f} | {1 - 175 / 45:.2f} |" in table
+
+
 def test_partial_results_are_reported_as_missing(tmp_path):
     spec = load_spec(write_spec(tmp_path, name="partial", episodes=6, extra_variant=False))
     cfg = spec.runs()[0]
@@ -300,6 +320,7 @@ def test_a_run_another_process_is_training_is_skipped_not_written_into(tmp_path,
         ("name: x\nepisodes: 1\nseeds: [0]\ntrajectories: [RT1]\nvariants: {a: {algo: sac, conf: zoo_configs/td3.yml}}\n", "algo"),
         ("name: x\nepisodes: 1\nseeds: [0]\ntrajectories: [RT1]\nvariants: {a: {algo: td3, conf: nope.yml}}\n", "nope.yml"),
         ("name: x\nepisodes: 1\nseeds: [0]\ntrajectories: [RT1]\n", "missing"),
+        ("name: x\nepisodes: 1\nseeds: [0]\ntrajectories: [RT1]\nvariants: {a: {algo: td3, conf: zoo_configs/td3.yml, episodes: 0}}\n", "'a': episodes"),
         ("name: x\nepisodes: 1\nseeds: [0]\ntrajectories: [RT1]\nbaseline: b\nvariants: {a: {algo: td3, conf: zoo_configs/td3.yml}}\n", "baseline"),
     ],
 )

@@ -19,8 +19,9 @@ A spec is a YAML file::
         {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {critic_selection: random}, trajectories: [RT1]}
       mpqdpg-n2-scaled: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, reward_scale: 0.01}
 
-A variant may also set ``seeds``, ``trajectories``, ``env_kwargs`` (merged over the spec's) and
-``reward_scale``: the rewards the algorithm learns from are multiplied by it, while every reported
+A variant may also set ``seeds``, ``trajectories``, ``episodes`` (a variant whose curve needs longer
+to flatten; the report's windows are per row, so its R_av is over the last two-thirds of its own
+episodes), ``env_kwargs`` (merged over the spec's) and ``reward_scale``: the rewards the algorithm learns from are multiplied by it, while every reported
 total reward stays in the paper's units (the scaling wraps the env outside SB3's ``Monitor``).
 
 Hyper-parameters come from the zoo config named by ``conf`` (relative paths are taken from the
@@ -94,7 +95,7 @@ class Spec:
             for trajectory in v.get("trajectories", self.trajectories):
                 for seed in v.get("seeds", self.seeds):
                     out.append(RunConfig(self.name, variant, v["algo"], self._conf(v["conf"]), dict(v.get("hyperparams", {})),
-                                         trajectory, int(seed), self.episodes, self.checkpoint_every, self.eval_every,
+                                         trajectory, int(seed), int(v.get("episodes", self.episodes)), self.checkpoint_every, self.eval_every,
                                          self.eval_episodes, {**self.env_kwargs, **v.get("env_kwargs", {})},
                                          float(v.get("reward_scale", 1.0)), self.snapshot_every))  # fmt: skip
         return out
@@ -134,10 +135,13 @@ def load_spec(path: str | Path) -> Spec:
             raise ValueError(f"spec {path}: variant {name!r} needs algo in {ALGOS}, got {v.get('algo')!r}")
         if "conf" not in v:
             raise ValueError(f"spec {path}: variant {name!r} needs a zoo config ('conf')")
-        unknown = set(v) - {"algo", "conf", "hyperparams", "trajectories", "seeds", "env_kwargs", "reward_scale"}
+        unknown = set(v) - {"algo", "conf", "hyperparams", "trajectories", "seeds", "episodes", "env_kwargs", "reward_scale"}
         if unknown:
             raise ValueError(f"spec {path}: variant {name!r} has unknown keys {sorted(unknown)}")
         spec._conf(v["conf"])
+        episodes = v.get("episodes", spec.episodes)
+        if not (isinstance(episodes, int) and not isinstance(episodes, bool) and episodes >= 1):
+            raise ValueError(f"spec {path}: variant {name!r}: episodes must be an integer >= 1, got {episodes!r}")
         scale = v.get("reward_scale", 1.0)
         if not (isinstance(scale, (int, float)) and scale > 0):
             raise ValueError(f"spec {path}: variant {name!r}: reward_scale must be a positive number, got {scale!r}")
