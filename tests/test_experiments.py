@@ -174,6 +174,14 @@ def test_a_seed_still_running_does_not_shorten_the_finished_seeds_row(tmp_path):
     assert missing == ["RT1/ddpg/seed_1: 2 of 6 episodes (not in the table)"]
 
 
+def test_the_serial_progress_display_counts_episodes_written(tmp_path, capsys):
+    spec = load_spec(write_spec(tmp_path, name="shown", episodes=2, seeds="[0]"))
+    run_spec(spec, tmp_path / "out", executor="serial")
+    err = capsys.readouterr().err
+    assert "episodes=0/4, running=RT1/ddpg/seed_0" in err and "episodes=2/4, running=RT1/ddpg/seed_0" in err
+    assert "episodes=4/4, running=RT1/mpqdpg-n2/seed_0" in err and "2/2" in err  # runs done / in the spec
+
+
 def test_a_killed_run_resumes_from_its_checkpoint(tmp_path):
     spec_path = write_spec(tmp_path, name="killme", episodes=8, seeds="[0]", extra_variant=False, checkpoint_every=2, steps=60)
     out = tmp_path / "out"

@@ -41,6 +41,7 @@ import json
 import math
 import os
 import sys
+import threading
 import time
 from dataclasses import asdict
 from pathlib import Path
@@ -347,13 +348,29 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
             results.append(result)
             bar.update(1)
 
+    total_episodes = sum(cfg.episodes for cfg in runs)
+
+    def show(running: str | int) -> None:
+        bar.set_postfix(running=running, episodes=f"{episodes_written(runs, out)}/{total_episodes}")
+
+    def tick(stop: threading.Event, name: str) -> None:
+        while not stop.wait(5.0):
+            show(name)
+
     if executor == "serial":
         for cfg in todo:
-            bar.set_postfix(running=cfg.name)
+            show(cfg.name)
+            stop = threading.Event()  # the run trains in this thread: another one keeps the display moving
+            ticker = threading.Thread(target=tick, args=(stop, cfg.name), daemon=True)
+            ticker.start()
             try:
                 collect(cfg, _run_unless_late(cfg, out, deadline))
             except RunLockedError as error:
                 skip(cfg, error)
+            finally:
+                stop.set()
+                ticker.join()
+                show(cfg.name)
         bar.close()
         return results
     if executor != "ray":
@@ -367,9 +384,8 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
             ray.init(num_cpus=num_cpus or os.cpu_count(), include_dashboard=False, log_to_driver=False)
     remote = ray.remote(num_cpus=1, max_retries=0)(_run_unless_late)
     pending = {remote.remote(cfg, str(out.resolve()), deadline): cfg for cfg in todo}
-    total_episodes = sum(cfg.episodes for cfg in runs)
     while pending:
-        bar.set_postfix(running=len(pending), episodes=f"{episodes_written(runs, out)}/{total_episodes}")
+        show(len(pending))
         ready, _ = ray.wait(list(pending), num_returns=1, timeout=5.0)
         for ref in ready:
             cfg = pending.pop(ref)
