@@ -461,8 +461,10 @@ def test_only_selects_runs_by_name(tmp_path):
     assert len(select_runs(spec)) == len(spec.runs()) == 21
     picked = select_runs(spec, ["RT2/*/seed_0"])
     assert [r.name for r in picked] == ["RT2/ddpg/seed_0", "RT2/mpqdpg-n2/seed_0", "RT2/mpqdpg-n4/seed_0"]
-    assert [r.name for r in select_runs(spec, ["RT1/mpqdpg-n2-random/*", "RT2/ddpg/seed_2"])] == [
-        "RT2/ddpg/seed_2", "RT1/mpqdpg-n2-random/seed_0", "RT1/mpqdpg-n2-random/seed_1", "RT1/mpqdpg-n2-random/seed_2"]
+    assert [r.name for r in select_runs(spec, ["RT1/mpqdpg-n2-random/*", "RT2/ddpg/seed_2"])] == [  # the patterns' order
+        "RT1/mpqdpg-n2-random/seed_0", "RT1/mpqdpg-n2-random/seed_1", "RT1/mpqdpg-n2-random/seed_2", "RT2/ddpg/seed_2"]
+    assert [r.name for r in select_runs(spec, ["RT2/ddpg/seed_2", "RT2/ddpg/*"])] == [  # each run once, with its first
+        "RT2/ddpg/seed_2", "RT2/ddpg/seed_0", "RT2/ddpg/seed_1"]
     with pytest.raises(ValueError, match="matches none"):
         select_runs(spec, ["RT3/*"])
 

@@ -49,7 +49,8 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--executor", choices=["ray", "serial"], default="ray", help="'serial': no Ray, one run after the other")
     parser.add_argument("--figures", default=None, help="where report writes its figures (default OUT/figures)")
     parser.add_argument("--only", action="append", default=None, metavar="PATTERN",
-                        help="run: only the runs named like PATTERN (TRAJECTORY/VARIANT/seed_K, shell wildcards; repeatable)")
+                        help="run: only the runs named like PATTERN (TRAJECTORY/VARIANT/seed_K, shell wildcards; repeatable: "
+                        "the first pattern's runs start first)")  # fmt: skip
     parser.add_argument("--time-limit", default=None, metavar="DURATION",
                         help="run: stop each run at its first checkpoint after DURATION (5400, 90m, 2h30m) and "
                         "start no run after it; a later run resumes them")  # fmt: skip

@@ -301,11 +301,14 @@ def episodes_written(runs: list[RunConfig], out: Path) -> int:
 
 
 def select_runs(spec: Spec, only: list[str] | None = None) -> list[RunConfig]:
-    """The spec's runs, or those whose name matches one of the shell patterns ``only`` (in the spec's order)."""
+    """The spec's runs, or those whose name matches one of the shell patterns ``only``, in the
+    patterns' order (a queue: the first pattern's runs first), the spec's order within a pattern."""
     runs = spec.runs()
     if not only:
         return runs
-    chosen = [r for r in runs if any(fnmatch.fnmatchcase(r.name, pattern) for pattern in only)]
+    chosen = []
+    for pattern in only:
+        chosen += [r for r in runs if fnmatch.fnmatchcase(r.name, pattern) and r not in chosen]
     if not chosen:
         raise ValueError(f"only={only!r} matches none of the runs of {spec.name!r} (e.g. {runs[0].name!r})")
     return chosen
@@ -316,8 +319,8 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
     """Run every run of ``spec`` not finished yet: on Ray (local by default, ``address`` for a cluster)
     or one after the other in this process (``executor="serial"``), and return the finished runs'
     summaries. A progress bar shows runs done and running, and the training episodes written over all
-    the spec's episodes. ``only`` (shell patterns such as ``"RT2/*/seed_0"``) runs a part of the spec
-    first; the report always covers the whole spec. Runs another process is training (``run.lock``
+    the spec's episodes. ``only`` (shell patterns such as ``"RT2/*/seed_0"``) runs a part of the spec,
+    started (on Ray: submitted) in the patterns' order; the report always covers the whole spec. Runs another process is training (``run.lock``
     held) are skipped with a message and left out of the results. ``time_limit`` (seconds from now):
     runs still training then stop at their next checkpoint, runs not started by then do not start
     (each is named in a message); a later ``run`` goes on with them."""
