@@ -21,8 +21,9 @@ A spec is a YAML file::
 
 A variant may also set ``seeds``, ``trajectories``, ``episodes`` (a variant whose curve needs longer
 to flatten; the report's windows are per row, so its R_av is over the last two-thirds of its own
-episodes), ``env_kwargs`` (merged over the spec's) and ``reward_scale``: the rewards the algorithm learns from are multiplied by it, while every reported
-total reward stays in the paper's units (the scaling wraps the env outside SB3's ``Monitor``).
+episodes), ``env_kwargs`` (merged over the spec's) and ``reward_scale``: the rewards the algorithm
+learns from are multiplied by it, while every reported total reward stays in the paper's units (the
+scaling wraps the env outside SB3's ``Monitor``).
 
 Hyper-parameters come from the zoo config named by ``conf`` (relative paths are taken from the
 repository root, then from the spec's folder); ``hyperparams`` holds only what makes the variant
