@@ -318,8 +318,8 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
              executor: str = "ray", only: list[str] | None = None, time_limit: float | None = None) -> list[dict[str, Any]]:  # fmt: skip
     """Run every run of ``spec`` not finished yet: on Ray (local by default, ``address`` for a cluster)
     or one after the other in this process (``executor="serial"``), and return the finished runs'
-    summaries. A progress bar shows runs done and running, and the training episodes written over all
-    the spec's episodes. ``only`` (shell patterns such as ``"RT2/*/seed_0"``) runs a part of the
+    summaries. A progress bar shows runs done and running, and the training episodes written out of
+    the selected runs' episodes. ``only`` (shell patterns such as ``"RT2/*/seed_0"``) runs a part of the
     spec, started (on Ray: submitted) in the patterns' order; the report always covers the whole
     spec. Runs another process is training (``run.lock`` held) are skipped with a message and left
     out of the results. ``time_limit`` (seconds from now): runs still training then stop at their
