@@ -110,6 +110,27 @@ def test_report_statistics_match_a_hand_computation(tmp_path):
     assert "| RT1/ddpg/seed_1 | 6 | yes | 5 | 0.83 | 0 | - |" in runs  # wall time 5 s over 6 episodes
 
 
+def test_progress_table_holds_the_median_cost_per_block_of_episodes(tmp_path):
+    from sb3_mpqdpg.experiments.report import progress_table
+
+    spec = load_spec(write_spec(tmp_path, name="blocks", episodes=6, extra_variant=False))
+    out = tmp_path / "out"
+    training = {0: [-900, -800, -700, -600, -500, -400], 1: [-1100, -1000, -900, -800, -700, -600]}
+    evaluations = {0: [(2, -800), (4, -400), (6, -300)], 1: [(2, -1000), (4, -600), (6, -100)]}
+    for cfg in spec.runs():
+        folder = cfg.folder(out)
+        folder.mkdir(parents=True)
+        (folder / "episodes.csv").write_text("episode,timesteps,total_reward,rms_error,wall_time\n"
+                                             + "".join(f"{i + 1},{50 * (i + 1)},{x},1,{i}\n" for i, x in enumerate(training[cfg.seed])))  # fmt: skip
+        (folder / "eval.csv").write_text("episode,timesteps,eval_reward,eval_rms_error\n"
+                                         + "".join(f"{e},{50 * e},{x},1\n" for e, x in evaluations[cfg.seed]))  # fmt: skip
+        (folder / "done.json").write_text(json.dumps({"episodes": 6}))
+    # seed means: training -1000, -900, -800, -700, -600, -500; evaluations -900 (2), -500 (4), -200 (6)
+    text = progress_table(spec, out, blocks=3)  # blocks of 2 episodes
+    assert "| variant | curve | 1-2 | 3-4 | 5-6 |" in text
+    assert "| ddpg | training | 950 | 750 | 550 |" in text and "| ddpg | evaluation | 900 | 500 | 200 |" in text
+
+
 def test_ir_is_also_given_on_the_seeds_both_rows_hold(tmp_path):
     spec = load_spec(write_spec(tmp_path, name="paired", episodes=3))
     out = tmp_path / "out"

@@ -163,6 +163,35 @@ def flattening_table(spec: Spec, out: Path) -> str:
     return "\n".join(lines) + "\n"
 
 
+def progress_table(spec: Spec, out: Path, blocks: int = 10) -> str:
+    """Per trajectory, how each row came down: the median cost (-total reward) of its seed-averaged
+    training curve, and of its seed-averaged deterministic evaluations, per block of episodes (the
+    longest row's episodes in ``blocks`` blocks: 100 episodes for a 1000-episode spec)."""
+    rows, _ = table_rows(spec, out)
+    lines: list[str] = []
+    for trajectory in spec.trajectories:
+        mine = {variant: row for (t, variant), row in rows.items() if t == trajectory}
+        if not mine:
+            continue
+        longest = max(row.episodes for row in mine.values())
+        size = max(1, longest // blocks)
+        edges = [(lo + 1, min(lo + size, longest)) for lo in range(0, longest, size)]
+        lines += [f"Median cost per block of {size} episodes, {trajectory} (training: with exploration noise; "
+                  "evaluation: the deterministic policy from the fixed starts):", "",
+                  "| variant | curve | " + " | ".join(f"{a}-{b}" if a != b else f"{a}" for a, b in edges) + " |",
+                  "|---|---|" + "---|" * len(edges)]  # fmt: skip
+        for variant, row in mine.items():
+            episodes, evals = eval_curve(spec, out, row)
+            for curve, x, y in (("training", np.arange(1, len(row.R) + 1), row.R), ("evaluation", episodes, evals)):
+                cells = []
+                for a, b in edges:
+                    inside = y[(x >= a) & (x <= b)]
+                    cells.append(f"{np.median(-inside):.0f}" if len(inside) else "-")
+                lines.append(f"| {variant} | {curve} | " + " | ".join(cells) + " |")
+        lines.append("")
+    return "\n".join(lines)
+
+
 def runs_table(spec: Spec, out: Path) -> str:
     """Per run that has written episodes: how far it is, its wall time (summed over resumes, from
     ``episodes.csv``), seconds per episode, resumes, and its best deterministic evaluation."""
@@ -335,6 +364,7 @@ def figures(spec: Spec, out: Path, folder: Path) -> list[Path]:
 def report(spec: Spec, out: Path, figures_folder: Path | None = None) -> str:
     text = f"# {spec.name}: {spec.episodes} episodes, seeds {spec.seeds}\n\n" + markdown_table(spec, out)
     text += "\n" + flattening_table(spec, out)
+    text += "\n" + progress_table(spec, out)
     text += "\n" + runs_table(spec, out)
     paths = figures(spec, out, figures_folder or (out / "figures"))
     text += "\nFigures:\n\n" + "\n".join(f"- {p}" for p in paths) + "\n"
