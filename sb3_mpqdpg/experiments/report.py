@@ -176,8 +176,9 @@ def progress_table(spec: Spec, out: Path, blocks: int = 10) -> str:
         longest = max(row.episodes for row in mine.values())
         size = max(1, longest // blocks)
         edges = [(lo + 1, min(lo + size, longest)) for lo in range(0, longest, size)]
-        lines += [f"Median cost per block of {size} episodes, {trajectory} (training: with exploration noise; "
-                  "evaluation: the deterministic policy from the fixed starts):", "",
+        title = (f"Median cost per block of {size} episodes, {trajectory} (training: with exploration noise; "
+                 "evaluation: the deterministic policy from the fixed starts):")  # fmt: skip
+        lines += [title, "",
                   "| variant | curve | " + " | ".join(f"{a}-{b}" if a != b else f"{a}" for a, b in edges) + " |",
                   "|---|---|" + "---|" * len(edges)]  # fmt: skip
         for variant, row in mine.items():
