@@ -346,6 +346,7 @@ def test_a_run_another_process_is_training_is_skipped_not_written_into(tmp_path,
     [
         ("name: x\nepisodes: 1\nseeds: [0]\ntrajectories: [RT3]\nvariants: {}\n", "RT3"),
         ("name: x\nepisodes: 0\nseeds: [0]\ntrajectories: [RT1]\nvariants: {}\n", "episodes"),
+        ("name: x\nepisodes: true\nseeds: [0]\ntrajectories: [RT1]\nvariants: {}\n", "episodes must be an integer"),
         ("name: x\nepisodes: 1\nseeds: [0]\ntrajectories: [RT1]\nvariants: {a: {algo: sac, conf: zoo_configs/td3.yml}}\n", "algo"),
         ("name: x\nepisodes: 1\nseeds: [0]\ntrajectories: [RT1]\nvariants: {a: {algo: td3, conf: nope.yml}}\n", "nope.yml"),
         ("name: x\nepisodes: 1\nseeds: [0]\ntrajectories: [RT1]\n", "missing"),

@@ -209,12 +209,13 @@ def _train(cfg: RunConfig, out: str | Path, deadline: float | None = None) -> di
     best_file = folder / "best_eval.npz"
 
     class Recorder(BaseCallback):
+        stopped = False  # checkpointed past the deadline (set at the checkpoint)
+
         def _on_training_start(self) -> None:
             self.started = time.perf_counter() - state["wall_time"]
             self.errors: list[float] = []
             self.best = float(np.load(best_file)["eval_reward"]) if best_file.exists() else -math.inf
             self.finished: int | None = None
-            self.stopped = False  # checkpointed past the deadline
 
         def _on_step(self) -> bool:
             if self.stopped:  # before this step's transition is stored: the checkpoint holds the run as it is
@@ -272,7 +273,7 @@ def _train(cfg: RunConfig, out: str | Path, deadline: float | None = None) -> di
     with flush_denormals(True):
         if remaining > 0:
             model.learn(remaining, callback=recorder, reset_num_timesteps=not resumed, tb_log_name="run", log_interval=10)
-    if getattr(recorder, "stopped", False):
+    if recorder.stopped:
         return _summary(cfg, state, recorder.checkpointed_timesteps, state["wall_time"], stopped=True)
     model.save(folder / "model.zip")
     with open(folder / "episodes.csv", newline="") as f:

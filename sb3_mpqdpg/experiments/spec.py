@@ -110,6 +110,11 @@ class Spec:
         raise ValueError(f"spec {self.name!r}: no zoo config {conf!r}")
 
 
+def _is_count(value: Any, minimum: int) -> bool:
+    """An integer (YAML ``true`` is not one) of at least ``minimum``."""
+    return isinstance(value, int) and not isinstance(value, bool) and value >= minimum
+
+
 def load_spec(path: str | Path) -> Spec:
     path = Path(path)
     if not path.exists():
@@ -124,9 +129,9 @@ def load_spec(path: str | Path) -> Spec:
         raise ValueError(f"spec {path}: unknown keys {sorted(unknown)}")
     spec = Spec(path=path, **raw)
     for key in ("episodes", "checkpoint_every", "eval_every", "eval_episodes"):
-        if not (isinstance(getattr(spec, key), int) and getattr(spec, key) >= 1):
+        if not _is_count(getattr(spec, key), 1):
             raise ValueError(f"spec {path}: {key} must be an integer >= 1")
-    if not (isinstance(spec.snapshot_every, int) and spec.snapshot_every >= 0):
+    if not _is_count(spec.snapshot_every, 0):
         raise ValueError(f"spec {path}: snapshot_every must be an integer >= 0 (0: no snapshots)")
     for t in spec.trajectories:
         if t not in TRAJECTORIES:
@@ -141,7 +146,7 @@ def load_spec(path: str | Path) -> Spec:
             raise ValueError(f"spec {path}: variant {name!r} has unknown keys {sorted(unknown)}")
         spec._conf(v["conf"])
         episodes = v.get("episodes", spec.episodes)
-        if not (isinstance(episodes, int) and not isinstance(episodes, bool) and episodes >= 1):
+        if not _is_count(episodes, 1):
             raise ValueError(f"spec {path}: variant {name!r}: episodes must be an integer >= 1, got {episodes!r}")
         scale = v.get("reward_scale", 1.0)
         if not (isinstance(scale, (int, float)) and scale > 0):
