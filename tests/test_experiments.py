@@ -341,6 +341,48 @@ def test_a_run_another_process_is_training_is_skipped_not_written_into(tmp_path,
     assert result["episodes"] == 1  # its lock went with its process: the run goes on
 
 
+def test_a_failing_run_does_not_stop_the_others_and_is_named_at_the_end(tmp_path, capsys):
+    import ray
+
+    from sb3_mpqdpg.experiments import RunsFailedError
+    from sb3_mpqdpg.experiments.__main__ import main
+
+    def spec_file(n_actors):
+        path = write_spec(tmp_path, name="failing", episodes=1, seeds="[0]")
+        text = path.read_text().replace("hyperparams: {n_actors: 2", f"hyperparams: {{n_actors: {n_actors}")
+        path.write_text(text.replace("  ddpg: {", "  zz-ddpg: {").replace("baseline: ddpg", "baseline: zz-ddpg"))
+        return path  # the failing run (mpqdpg-n2) comes first in the queue, the good one (zz-ddpg) after it
+
+    path = spec_file(0)
+    spec = load_spec(path)
+    out = tmp_path / "out"
+    bad, good = sorted(spec.runs(), key=lambda r: r.name)
+    assert bad.variant == "mpqdpg-n2"
+    with pytest.raises(RunsFailedError) as caught:
+        run_spec(spec, out, executor="serial", only=[bad.name, good.name])
+    assert caught.value.failures == {bad.name: "ValueError: n_actors must be an integer >= 1, got 0"}
+    assert [r["run"]["variant"] for r in caught.value.results] == ["zz-ddpg"]  # it ran after the failure
+    assert "Traceback" in (log := (bad.folder(out) / "error.log").read_text()) and "n_actors must be" in log
+    assert f"failed {bad.name}: ValueError" in capsys.readouterr().err
+    ray.init(num_cpus=1, include_dashboard=False, log_to_driver=False)
+    try:  # on Ray, the task's exception comes back through ray.get, with the task's traceback
+        (bad.folder(out) / "error.log").unlink()
+        with pytest.raises(RunsFailedError, match=bad.name) as caught:
+            run_spec(spec, out)
+        assert list(caught.value.failures) == [bad.name] and len(caught.value.results) == 1
+        assert "n_actors must be an integer >= 1" in (bad.folder(out) / "error.log").read_text()
+    finally:
+        ray.shutdown()
+    with pytest.raises(SystemExit) as exited:  # the command line exits with status 1, naming the run
+        main(["run", str(path), "--out", str(out), "--executor", "serial"])
+    assert exited.value.code == 1
+    captured = capsys.readouterr()
+    assert "1 runs finished (2 in the spec)" in captured.out and f"{bad.name}: ValueError" in captured.err
+    spec = load_spec(spec_file(2))  # mended: the run goes on and its error.log goes
+    assert len(run_spec(spec, out, executor="serial")) == 2
+    assert not (bad.folder(out) / "error.log").exists()
+
+
 @pytest.mark.parametrize(
     "text, message",
     [

@@ -12,6 +12,7 @@
 
 Results go to ``--out`` (default ``~/sb3_mpqdpg_results/<spec name>``, outside the work tree so that
 long runs survive a fresh checkout). A second ``run`` skips finished runs and resumes the others.
+A run that fails does not stop the others; ``run`` then exits with status 1, naming it.
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ from pathlib import Path
 
 from sb3_mpqdpg.experiments.export import export_agent
 from sb3_mpqdpg.experiments.report import report
-from sb3_mpqdpg.experiments.runner import run_spec
+from sb3_mpqdpg.experiments.runner import RunsFailedError, run_spec
 from sb3_mpqdpg.experiments.spec import load_spec
 
 
@@ -74,6 +75,9 @@ def main(argv: list[str] | None = None) -> None:
                                only=args.only, time_limit=time_limit)  # fmt: skip
         except ValueError as exc:
             parser.error(str(exc))
+        except RunsFailedError as exc:  # the other runs went on; the failed ones resume once mended
+            print(f"{len(exc.results)} runs finished ({len(spec.runs())} in the spec); results in {out}")
+            parser.exit(1, f"{exc}\n" + "".join(f"  {name}: {why}\n" for name, why in exc.failures.items()))
         print(f"{len(results)} runs finished ({len(spec.runs())} in the spec); results in {out}")
     elif args.command == "export":
         try:

@@ -14,6 +14,8 @@ Each run writes into its folder ``OUT/<trajectory>/<variant>/seed_<k>/``:
   (``python -m sb3_mpqdpg.diagnostics --snapshots OUT/<trajectory>/<variant>/seed_<k>``); those taken
   after the checkpoint a run resumes from are deleted and taken again;
 - ``tensorboard/``, ``model.zip`` and ``done.json`` at the end;
+- ``error.log``: the traceback, where the run raised an exception (the spec's other runs go on;
+  ``run_spec`` raises :class:`RunsFailedError` at the end); deleted when the run next finishes;
 - ``run.lock``: held (``flock``) by the process training the run, so that a second ``run`` of the
   spec started beside the first (another shell, another ``--only``) skips the run instead of
   writing into it too. The lock goes with its process, so a killed run leaves none behind; where
@@ -43,6 +45,7 @@ import os
 import sys
 import threading
 import time
+import traceback
 from dataclasses import asdict
 from pathlib import Path
 from typing import Any
@@ -95,6 +98,20 @@ def eval_starts(cfg: RunConfig) -> list[dict | int]:
 
 class RunLockedError(RuntimeError):
     """The run is being trained by another process (its ``run.lock`` is held)."""
+
+
+class RunsFailedError(RuntimeError):
+    """Raised by :func:`run_spec` after the spec's other runs went on: some runs raised an exception.
+
+    ``failures`` maps each failed run's name to its error's one-line description (the traceback is
+    in the run's ``error.log``); ``results`` holds the finished runs' summaries, as ``run_spec``
+    would have returned them."""
+
+    def __init__(self, failures: dict[str, str], results: list[dict[str, Any]]):
+        self.failures = failures
+        self.results = results
+        names = ", ".join(failures)
+        super().__init__(f"{len(failures)} run(s) failed: {names} (tracebacks in each run's error.log)")
 
 
 @contextlib.contextmanager
@@ -325,7 +342,10 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
     spec. Runs another process is training (``run.lock`` held) are skipped with a message and left
     out of the results. ``time_limit`` (seconds from now): runs still training then stop at their
     next checkpoint, runs not started by then do not start (each is named in a message); a later
-    ``run`` goes on with them."""
+    ``run`` goes on with them. A run that raises an exception does not stop the others: its
+    traceback goes to its ``error.log`` and a message, and once every other run has ended
+    :class:`RunsFailedError` names the failed runs (a later ``run`` resumes them from their last
+    checkpoint, once the cause is mended)."""
     from tqdm import tqdm
 
     if time_limit is not None and not (isinstance(time_limit, (int, float)) and time_limit >= 0):
@@ -343,6 +363,19 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
         bar.write(f"skipped {cfg.name}: {error}", file=sys.stderr)
         bar.update(1)
 
+    failures: dict[str, str] = {}
+
+    def fail(cfg: RunConfig, error: BaseException) -> None:
+        cause = getattr(error, "cause", None) or error  # Ray's RayTaskError holds the task's own ...
+        text = str(error) if cause is not error else "".join(traceback.format_exception(error))  # ... and its traceback
+        folder = cfg.folder(out)
+        folder.mkdir(parents=True, exist_ok=True)
+        (folder / "error.log").write_text(text)
+        failures[cfg.name] = f"{type(cause).__name__}: {cause}".splitlines()[0]
+        bar.write(f"failed {cfg.name}: {failures[cfg.name]} (traceback in {folder / 'error.log'}); "
+                  "the other runs go on", file=sys.stderr)  # fmt: skip
+        bar.update(1)
+
     def collect(cfg: RunConfig, result: dict[str, Any] | None) -> None:
         if result is None:
             bar.write(f"not started {cfg.name}: the time limit has passed", file=sys.stderr)
@@ -350,8 +383,15 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
             bar.write(f"stopped {cfg.name} at its checkpoint of episode {result['episodes']} (time limit); "
                       "a later run resumes it", file=sys.stderr)  # fmt: skip
         else:
+            (cfg.folder(out) / "error.log").unlink(missing_ok=True)
             results.append(result)
             bar.update(1)
+
+    def finish() -> list[dict[str, Any]]:
+        bar.close()
+        if failures:
+            raise RunsFailedError(failures, results)
+        return results
 
     total_episodes = sum(cfg.episodes for cfg in runs)
 
@@ -372,12 +412,13 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
                 collect(cfg, _run_unless_late(cfg, out, deadline))
             except RunLockedError as error:
                 skip(cfg, error)
+            except Exception as error:  # noqa: BLE001  (one run's failure does not end the queue)
+                fail(cfg, error)
             finally:
                 stop.set()
                 ticker.join()
                 show(cfg.name)
-        bar.close()
-        return results
+        return finish()
     if executor != "ray":
         raise ValueError(f"executor must be 'ray' or 'serial', got {executor!r}")
     import ray
@@ -398,5 +439,6 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
                 collect(cfg, ray.get(ref))
             except RunLockedError as error:  # Ray re-raises a task's exception as a subclass of its type
                 skip(cfg, error)
-    bar.close()
-    return results
+            except Exception as error:  # noqa: BLE001
+                fail(cfg, error)
+    return finish()
