@@ -35,6 +35,8 @@ benchmark: $(STAMP)
 # Rebuild docs/results/{publish,learns_better}_report.md, their figures, and the saturation of every
 # run's policy snapshots (docs/results/snapshots.md) from the runs under $(RESULTS), as they stand
 # (a run folder copied in from another spec, whose config.json names that spec, is read there only).
+# A run's reading is kept in its snapshots/saturation.md and redone only when a snapshot or
+# sb3_mpqdpg/diagnostics.py is newer (rm $(RESULTS)/*/*/*/seed_*/snapshots/saturation.md redoes all).
 results: $(STAMP)
 	for spec in publish learns_better; do \
 	  $(PY) -m sb3_mpqdpg.experiments report experiments/$$spec.yml --out $(RESULTS)/$$spec \
@@ -46,7 +48,12 @@ results: $(STAMP)
 	    spec=$${run#$(RESULTS)/}; spec=$${spec%%/*}; \
 	    grep -q "\"spec_name\": \"$$spec\"" $$run/config.json || continue; \
 	    echo "## $${run#$(RESULTS)/}"; echo; \
-	    $(PY) -m sb3_mpqdpg.diagnostics --snapshots $$run || exit 1; echo; \
+	    cache=$$run/snapshots/saturation.md; \
+	    if [ ! -f $$cache ] || [ sb3_mpqdpg/diagnostics.py -nt $$cache ] || \
+	       [ -n "$$(find $$run/snapshots -name '*.zip' -newer $$cache)" ]; then \
+	      $(PY) -m sb3_mpqdpg.diagnostics --snapshots $$run > $$cache.tmp || exit 1; mv $$cache.tmp $$cache; \
+	    fi; \
+	    cat $$cache; echo; \
 	  done; } > docs/results/snapshots.md
 
 clean:
