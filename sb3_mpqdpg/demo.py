@@ -2,11 +2,12 @@
 
     python -m sb3_mpqdpg.demo [--timesteps 150000] [--trajectory RT1] [--n-actors 2] [--n-critics 2]
                               [--out demo_output] [--seed 0] [--threads 1] [--resume]
-    python -m sb3_mpqdpg.demo --replay [--trajectory RT1] [--agents trained_agents] [--algo mpqdpg]   # make demo MODE=replay
+    python -m sb3_mpqdpg.demo --replay [--trajectory RT1] [--agents trained_agents] [--algo mpqdpg] [--exp-id 1]   # make demo MODE=replay
 
 ``--replay`` trains nothing: it loads the MPQ-DPG agent published in ``trained_agents/`` for the
 trajectory (written by ``python -m sb3_mpqdpg.experiments export``; ``--algo ddpg_paper`` the DDPG
-baseline's), runs it from the fixed start below and writes ``OUT/replay_<trajectory>.png``, in seconds.
+baseline's; ``--exp-id K`` an agent kept beside the published one, id 1), runs it from the fixed start
+below and writes ``OUT/replay_<trajectory>.png``, in seconds.
 
 Trains ``MPQDPG`` with the paper's hyper-parameters (a progress bar on the terminal, TensorBoard
 logs under ``OUT/tensorboard``; watch with ``tensorboard --logdir OUT/tensorboard``), saves the
@@ -52,6 +53,8 @@ def parse_args(argv=None) -> argparse.Namespace:
     parser.add_argument("--replay", action="store_true", help="replay the published agent instead of training")
     parser.add_argument("--algo", default="mpqdpg",
                         help="--replay: whose published agent (default mpqdpg; ddpg_paper: the DDPG baseline)")  # fmt: skip
+    parser.add_argument("--exp-id", type=int, default=1,
+                        help="--replay: the agent's experiment id (default 1, the published one; see trained_agents/README.md)")  # fmt: skip
     parser.add_argument("--agents", default=str(Path(__file__).resolve().parents[1] / "trained_agents"),
                         help="folder of published agents (for --replay)")
     args = parser.parse_args(argv)
@@ -59,6 +62,8 @@ def parse_args(argv=None) -> argparse.Namespace:
         parser.error("--timesteps must be >= 1")
     if args.threads < 1:
         parser.error("--threads must be >= 1")
+    if args.exp_id < 1:
+        parser.error("--exp-id must be >= 1")
     return args
 
 
@@ -82,9 +87,9 @@ def replay(args: argparse.Namespace, out: Path) -> dict[str, float]:
     from sb3_mpqdpg.experiments.export import find_agents
 
     env_id = f"RemusTracking-{args.trajectory}-v0"
-    found = find_agents(args.agents, env_id, algo=args.algo)
+    found = find_agents(args.agents, env_id, exp_id=args.exp_id, algo=args.algo)
     if not found:
-        raise SystemExit(f"no published {args.algo} agent for {env_id} under {args.agents} "
+        raise SystemExit(f"no published {args.algo} agent for {env_id} with experiment id {args.exp_id} under {args.agents} "
                          "(write one with `python -m sb3_mpqdpg.experiments export`)")  # fmt: skip
     path = found[0]
     source = yaml.safe_load((path.parent / "source.yml").read_text()) if (path.parent / "source.yml").exists() else {}

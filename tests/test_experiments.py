@@ -503,6 +503,10 @@ def test_the_best_agent_exports_loads_and_replays(tmp_path, capsys):
     assert f"replaying {path}" in capsys.readouterr().out
     demo.main(["--replay", "--algo", "ddpg_paper", "--agents", str(agents), "--out", str(tmp_path / "demo")])
     assert f"replaying {baseline}" in capsys.readouterr().out
+    demo.main(["--replay", "--exp-id", "2", "--agents", str(agents), "--out", str(tmp_path / "demo")])
+    assert f"replaying {kept}" in capsys.readouterr().out  # the agent kept beside, on request
+    with pytest.raises(SystemExit, match="no published ddpg_paper agent .* experiment id 2"):
+        demo.main(["--replay", "--algo", "ddpg_paper", "--exp-id", "2", "--agents", str(agents), "--out", str(tmp_path / "demo")])
 
 
 def test_trend_ratio_reads_flat_improving_and_worse_curves():

@@ -139,7 +139,7 @@ def write_index(to: str | Path) -> Path:
              "Written by `python -m sb3_mpqdpg.experiments export SPEC --variant V --trajectory T [--exp-id K]` (do not edit",
              "by hand: the next export rewrites this file). Experiment id 1 (`ALGO/ENV_1/`) is the algorithm's published",
              "agent for the env; `make demo MODE=replay` replays MPQ-DPG's (`DEMO_ARGS=\"--trajectory RT2\"`; `--algo ddpg_paper`",
-             "the DDPG baseline's); any of them with",
+             "the DDPG baseline's; `--exp-id K` another id); any of them with",
              "`python -m sb3_mpqdpg.zoo enjoy --algo ALGO --env ENV -f trained_agents --exp-id K --no-render`, or",
              "`python -m sb3_mpqdpg.evaluate ALGO:PATH.zip los-pid --env ENV`. Fixed start: `envs.trajectories.FIXED_STARTS`.", "",
              ("| agent | spec / variant / seed | training episode | best evaluation in training (mean over the run's eval starts) "
@@ -152,7 +152,7 @@ def write_index(to: str | Path) -> Path:
         src = yaml.safe_load(source_file.read_text())
         replay = src.get("fixed_start_replay", {})
         lines.append(f"| `{zip_path.relative_to(to)}` | {src['spec']} / {src['variant']} / {src['seed']} | {src['episode']} | "
-                     f"{src['eval_reward']:.1f} | {replay.get('total_reward', float('nan')):.1f} | {replay.get('rms_error', float('nan')):.2f} |")  # fmt: skip
+                     f"{src['eval_reward']:.1f} | {replay.get('total_reward', float('nan')):.1f} | {replay.get('rms_error', float('nan')):.3f} |")  # fmt: skip
     index = to / "README.md"
     index.write_text("\n".join(lines) + "\n")
     return index
