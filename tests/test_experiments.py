@@ -14,7 +14,7 @@ import pytest
 import yaml
 
 from sb3_mpqdpg.experiments import load_spec, markdown_table, report, run_spec, table_rows
-from sb3_mpqdpg.experiments.report import PAPER_TABLE_I, runs_table
+from sb3_mpqdpg.experiments.report import PAPER_TABLE_I, runs_table, seeds_table
 from sb3_mpqdpg.experiments.runner import episodes_written
 
 REPO = Path(__file__).resolve().parents[1]
@@ -108,6 +108,19 @@ def test_report_statistics_match_a_hand_computation(tmp_path):
     assert f"{PAPER_TABLE_I['RT1'][2][1]:.2f}" in table  # the paper's R_av for n = 2 beside ours
     runs = runs_table(spec, out)
     assert "| RT1/ddpg/seed_1 | 6 | yes | 5 | 0.83 | 0 | - |" in runs  # wall time 5 s over 6 episodes
+    seeds = seeds_table(spec, out)  # seed by seed, over the same window: -187.5 = mean(-300, -200, -100, -150)
+    assert "| RT1 | mpqdpg-n2 | 0 | -187.5 | -100.0 | - | 1 |" in seeds
+    assert "| RT1 | ddpg | 1 | -750.0 | -600.0 | - | 1 |" in seeds
+
+
+def test_came_down_reads_the_trailing_moving_median_of_the_cost():
+    from sb3_mpqdpg.experiments.report import came_down_at
+
+    # costs 500, 50, 500, 50, 50, 50; trailing medians over 3: 500, 275, 500, 50, 50, 50
+    assert came_down_at(np.array([-500, -50, -500, -50, -50, -50]), window=3, cost=100) == 4
+    assert came_down_at(np.array([-50, -50, -500, -500]), window=3, cost=100) is None  # back up at the end
+    assert came_down_at(np.array([-50, -60, -70]), window=3, cost=100) == 1
+    assert came_down_at(np.array([-500, -50, -50]), window=1, cost=100) == 2
 
 
 def test_progress_table_holds_the_median_cost_per_block_of_episodes(tmp_path):

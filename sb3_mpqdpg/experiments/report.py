@@ -193,6 +193,46 @@ def progress_table(spec: Spec, out: Path, blocks: int = 10) -> str:
     return "\n".join(lines)
 
 
+#: "came down" in :func:`seeds_table`: the trailing moving median of the training cost, over this
+#: many episodes, stays below this cost from that episode on (our measure of when learning took hold)
+CAME_DOWN_WINDOW, CAME_DOWN_COST = 50, 1e5
+
+
+def came_down_at(rewards: np.ndarray, window: int = CAME_DOWN_WINDOW, cost: float = CAME_DOWN_COST) -> int | None:
+    """The first episode (1-based) from which the trailing ``window``-episode median of the cost
+    (-total reward; shorter windows over the first episodes) stays below ``cost`` to the end; ``None``
+    where it is not below at the last episode."""
+    costs = -np.asarray(rewards, dtype=np.float64)
+    medians = np.array([np.median(costs[max(0, i - window + 1) : i + 1]) for i in range(len(costs))])
+    above = np.flatnonzero(medians >= cost)
+    if len(above) == 0:
+        return 1 if len(costs) else None
+    return None if above[-1] == len(costs) - 1 else int(above[-1]) + 2
+
+
+def seeds_table(spec: Spec, out: Path) -> str:
+    """Per row of the table, seed by seed: R_av over the row's window, the seed's best training
+    episode, its best deterministic evaluation, and from which episode its training cost came down
+    (:func:`came_down_at`)."""
+    rows, _ = table_rows(spec, out)
+    lines = [f"Seed by seed (R_av over each row's window; came down: the {CAME_DOWN_WINDOW}-episode moving median "
+             f"of the training cost stays below {CAME_DOWN_COST:.0e} from that episode on):", "",
+             "| trajectory | variant | seed | R_av | R_best | best evaluation (episode) | came down at |",
+             "|---|---|---|---|---|---|---|"]  # fmt: skip
+    cfgs = {(c.trajectory, c.variant, c.seed): c for c in spec.runs()}
+    for (trajectory, variant), row in rows.items():
+        for seed, rewards in zip(row.seed_ids, row.per_seed):
+            best = "-"
+            path = cfgs[(trajectory, variant, seed)].folder(out) / "best_eval.npz"
+            if path.exists():
+                with np.load(path) as data:
+                    best = f"{float(data['eval_reward']):.1f} ({int(data['episode'])})"
+            down = came_down_at(rewards)
+            lines.append(f"| {trajectory} | {variant} | {seed} | {rewards[len(rewards) // 3 :].mean():.1f} | {rewards.max():.1f} | "
+                         f"{best} | {'never' if down is None else down} |")  # fmt: skip
+    return "\n".join(lines) + "\n"
+
+
 def runs_table(spec: Spec, out: Path) -> str:
     """Per run that has written episodes: how far it is, its wall time (summed over resumes, from
     ``episodes.csv``), seconds per episode, resumes, and its best deterministic evaluation."""
@@ -366,6 +406,7 @@ def report(spec: Spec, out: Path, figures_folder: Path | None = None) -> str:
     text = f"# {spec.name}: {spec.episodes} episodes, seeds {spec.seeds}\n\n" + markdown_table(spec, out)
     text += "\n" + flattening_table(spec, out)
     text += "\n" + progress_table(spec, out)
+    text += "\n" + seeds_table(spec, out)
     text += "\n" + runs_table(spec, out)
     paths = figures(spec, out, figures_folder or (out / "figures"))
     text += "\nFigures:\n\n" + "\n".join(f"- {p}" for p in paths) + "\n"
