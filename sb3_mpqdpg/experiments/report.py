@@ -215,8 +215,8 @@ def seeds_table(spec: Spec, out: Path) -> str:
     episode, its best deterministic evaluation, and from which episode its training cost came down
     (:func:`came_down_at`)."""
     rows, _ = table_rows(spec, out)
-    lines = [f"Seed by seed (R_av over each row's window; came down: the {CAME_DOWN_WINDOW}-episode moving median "
-             f"of the training cost stays below {CAME_DOWN_COST:.0e} from that episode on):", "",
+    lines = [(f"Seed by seed (R_av over each row's window; came down: the {CAME_DOWN_WINDOW}-episode moving median "
+              f"of the training cost stays below {CAME_DOWN_COST:.0e} from that episode on):"), "",
              "| trajectory | variant | seed | R_av | R_best | best evaluation (episode) | came down at |",
              "|---|---|---|---|---|---|---|"]  # fmt: skip
     cfgs = {(c.trajectory, c.variant, c.seed): c for c in spec.runs()}
