@@ -7,13 +7,13 @@ hyperparams:
   n_critics: 2
 reward_scale: 1.0
 trajectory: RT1
-seed: 0
-episode: 880
-timesteps: 880000
-eval_reward: -23701.829478522486
+seed: 2
+episode: 760
+timesteps: 760000
+eval_reward: -14299.214901794243
 eval_episodes: 3
-run_episodes_so_far: 1020
+run_episodes_so_far: 1000
 fixed_start_replay:
-  total_reward: -22548.597
-  rms_error: 4.559
-  max_error: 11.412
+  total_reward: -14442.373
+  rms_error: 3.661
+  max_error: 10.912
