@@ -290,7 +290,7 @@ class MPQDPG(OffPolicyAlgorithm):
             actor_losses.append(actor_loss.item())
             q_means.append(mpq.current_q[c].mean().item())
             eabes.append(mpq.eabe.cpu().numpy())
-            # tanh outputs at their bound have no gradient: a saturated actor does not come back
+            # tanh outputs at their bound have almost no gradient: a saturated actor comes back slowly if at all
             # (with inverting gradients the output may pass a bound by a little and is pushed back)
             saturated.append((policy_actions.detach().abs() > SATURATION_LEVEL).float().mean().item())
             # every actor's, on the next states the target already evaluated them at: an actor stuck at
