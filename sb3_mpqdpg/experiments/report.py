@@ -221,16 +221,20 @@ def seeds_table(spec: Spec, out: Path) -> str:
              "|---|---|---|---|---|---|---|"]  # fmt: skip
     cfgs = {(c.trajectory, c.variant, c.seed): c for c in spec.runs()}
     for (trajectory, variant), row in rows.items():
-        for seed, rewards in zip(row.seed_ids, row.per_seed):
-            best = "-"
-            path = cfgs[(trajectory, variant, seed)].folder(out) / "best_eval.npz"
-            if path.exists():
-                with np.load(path) as data:
-                    best = f"{float(data['eval_reward']):.1f} ({int(data['episode'])})"
-            down = came_down_at(rewards)
-            lines.append(f"| {trajectory} | {variant} | {seed} | {rewards[len(rewards) // 3 :].mean():.1f} | {rewards.max():.1f} | "
-                         f"{best} | {'never' if down is None else down} |")  # fmt: skip
+        for seed in row.seed_ids:
+            one = row.on_seeds({seed})  # the row's window and statistics, on this seed alone
+            down = came_down_at(one.R)
+            lines.append(f"| {trajectory} | {variant} | {seed} | {one.R_av:.1f} | {one.R_best:.1f} | "
+                         f"{_best_eval_text(cfgs[(trajectory, variant, seed)].folder(out))} | {'never' if down is None else down} |")  # fmt: skip
     return "\n".join(lines) + "\n"
+
+
+def _best_eval_text(folder: Path) -> str:
+    """A run's best deterministic evaluation as ``"reward (episode)"``, ``"-"`` before its first."""
+    if not (folder / "best_eval.npz").exists():
+        return "-"
+    with np.load(folder / "best_eval.npz") as data:
+        return f"{float(data['eval_reward']):.1f} ({int(data['episode'])})"
 
 
 def runs_table(spec: Spec, out: Path) -> str:
@@ -251,12 +255,8 @@ def runs_table(spec: Spec, out: Path) -> str:
         wall = float(rows[-1]["wall_time"])
         state_file = folder / "checkpoint" / "state.json"
         resumes = json.loads(state_file.read_text()).get("resumes", 0) if state_file.exists() else 0
-        best = "-"
-        if (folder / "best_eval.npz").exists():
-            with np.load(folder / "best_eval.npz") as data:
-                best = f"{float(data['eval_reward']):.1f} ({int(data['episode'])})"
         finished = "yes" if is_finished(cfg, out) else "no"
-        lines.append(f"| {cfg.name} | {len(rows)} | {finished} | {wall:.0f} | {wall / len(rows):.2f} | {resumes} | {best} |")
+        lines.append(f"| {cfg.name} | {len(rows)} | {finished} | {wall:.0f} | {wall / len(rows):.2f} | {resumes} | {_best_eval_text(folder)} |")
     return "\n".join(lines) + "\n"
 
 
