@@ -1,19 +1,19 @@
 spec: publish
-variant: mpqdpg-n2
+variant: mpqdpg-n4
 algo: mpqdpg
 conf: mpqdpg.yml
 hyperparams:
-  n_actors: 2
-  n_critics: 2
+  n_actors: 4
+  n_critics: 4
 reward_scale: 1.0
 trajectory: RT2
 seed: 0
-episode: 1000
-timesteps: 1000000
-eval_reward: -655477.4732591485
+episode: 950
+timesteps: 950000
+eval_reward: -92211.19367117295
 eval_episodes: 3
 run_episodes_so_far: 1000
 fixed_start_replay:
-  total_reward: -700387.486
-  rms_error: 26.397
-  max_error: 46.087
+  total_reward: -90724.304
+  rms_error: 9.467
+  max_error: 20.545
