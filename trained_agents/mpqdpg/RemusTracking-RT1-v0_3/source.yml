@@ -7,13 +7,13 @@ hyperparams:
   n_critics: 4
 reward_scale: 1.0
 trajectory: RT1
-seed: 0
-episode: 930
-timesteps: 930000
-eval_reward: -39935.92103793762
+seed: 1
+episode: 950
+timesteps: 950000
+eval_reward: -37881.5042996283
 eval_episodes: 3
-run_episodes_so_far: 950
+run_episodes_so_far: 1000
 fixed_start_replay:
-  total_reward: -37159.876
-  rms_error: 6.013
-  max_error: 12.587
+  total_reward: -40802.362
+  rms_error: 6.333
+  max_error: 12.977
