@@ -10,9 +10,9 @@ actors' outputs (the normalised action in [-1, 1]: tanh, or linear and clipped w
 deterministic episode visits from a fixed start, and uniform random ones over the observation
 space. Per actor and for the policy that acts (eq. (19): the mean of the actors; DDPG's single
 actor), it prints the fraction of outputs with |a| > 0.99 per action component (a saturated tanh
-passes almost no gradient back: such an actor comes back slowly, if at all), the mean output, and the range the
-policy can command. An actor at -1 everywhere, say, leaves the mean of two actors no positive
-thrust at all.
+passes almost no gradient back: such an actor comes back slowly, if at all), the mean output, and
+the range the policy can command. An actor at -1 everywhere, say, leaves the mean of two actors no
+positive thrust at all.
 
     python -m sb3_mpqdpg.diagnostics --snapshots ~/sb3_mpqdpg_results/publish/RT1/mpqdpg-n4/seed_0
 
