@@ -9,8 +9,9 @@ STAMP := $(VENV)/.installed-stamp
 DEMO_ARGS ?=
 # `make demo MODE=replay`: replay the agents in trained_agents/ (seconds) instead of training (minutes)
 MODE ?= train
-# where `python -m sb3_mpqdpg.experiments run` keeps its runs (its default --out's parent)
-RESULTS ?= $(HOME)/sb3_mpqdpg_results
+# where `python -m sb3_mpqdpg.experiments run` keeps the runs of experiments/*.yml (its default --out's parent),
+# in git but for the models (experiments/results/.gitignore)
+RESULTS ?= experiments/results
 
 .PHONY: install test demo benchmark results clean
 
@@ -36,7 +37,8 @@ benchmark: $(STAMP)
 # run's policy snapshots (docs/results/snapshots.md) from the runs under $(RESULTS), as they stand
 # (a run folder copied in from another spec, whose config.json names that spec, is read there only).
 # A run's reading is kept in its snapshots/saturation.md and redone only when a snapshot or
-# sb3_mpqdpg/diagnostics.py is newer (rm $(RESULTS)/*/*/*/seed_*/snapshots/saturation.md redoes all).
+# sb3_mpqdpg/diagnostics.py is newer (rm $(RESULTS)/*/*/*/seed_*/snapshots/saturation.md redoes all),
+# and never where the snapshots themselves are not here (a clone: git keeps the readings, not the policies).
 results: $(STAMP)
 	for spec in publish learns_better; do \
 	  $(PY) -m sb3_mpqdpg.experiments report experiments/$$spec.yml --out $(RESULTS)/$$spec \
@@ -49,8 +51,8 @@ results: $(STAMP)
 	    grep -q "\"spec_name\": \"$$spec\"" $$run/config.json || continue; \
 	    echo "## $${run#$(RESULTS)/}"; echo; \
 	    cache=$$run/snapshots/saturation.md; \
-	    if [ ! -f $$cache ] || [ sb3_mpqdpg/diagnostics.py -nt $$cache ] || \
-	       [ -n "$$(find $$run/snapshots -name '*.zip' -newer $$cache)" ]; then \
+	    if [ -n "$$(find $$run/snapshots -name '*.zip')" ] && { [ ! -f $$cache ] || \
+	       [ sb3_mpqdpg/diagnostics.py -nt $$cache ] || [ -n "$$(find $$run/snapshots -name '*.zip' -newer $$cache)" ]; }; then \
 	      $(PY) -m sb3_mpqdpg.diagnostics --snapshots $$run > $$cache.tmp || exit 1; mv $$cache.tmp $$cache; \
 	    fi; \
 	    cat $$cache; echo; \

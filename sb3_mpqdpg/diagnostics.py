@@ -14,7 +14,7 @@ passes almost no gradient back: such an actor comes back slowly, if at all), the
 the range the policy can command. An actor at -1 everywhere, say, leaves the mean of two actors no
 positive thrust at all.
 
-    python -m sb3_mpqdpg.diagnostics --snapshots ~/sb3_mpqdpg_results/publish/RT1/mpqdpg-n4/seed_0
+    python -m sb3_mpqdpg.diagnostics --snapshots experiments/results/publish/RT1/mpqdpg-n4/seed_0
 
 reads a run's policy snapshots (``snapshots/episode_<k>.zip``, written by the experiment runner
 every ``snapshot_every`` episodes; the run's ``config.json`` names its algorithm and trajectory) and

@@ -598,3 +598,41 @@ def test_snapshots_are_kept_every_k_episodes_and_retaken_after_a_resume(tmp_path
         diagnostics.over_training(bare, samples=10)
     with pytest.raises(ValueError, match="not an experiment run folder"):
         diagnostics.over_training(tmp_path, samples=10)
+
+
+def test_what_git_keeps_of_a_results_folder_rebuilds_the_report_and_resumes_nothing_twice(tmp_path):
+    """A results folder committed under experiments/results/ (its .gitignore as the repository's) and
+    cloned elsewhere: the clone reports the same tables, skips the finished run, and refuses to train
+    the unfinished one over its rows (its model and replay buffer are not in git)."""
+    from sb3_mpqdpg.experiments import RunsFailedError, run_one
+
+    spec = load_spec(write_spec(tmp_path, name="kept", episodes=4, seeds="[0, 1]", extra_variant=False, checkpoint_every=2))
+    source = tmp_path / "source"
+    out = source / "experiments" / "results" / "kept"
+    done, unfinished = spec.runs()
+    run_one(done, out)
+    assert run_one(unfinished, out, deadline=time.time())["stopped"]
+    (out.parent / ".gitignore").write_text((REPO / "experiments" / "results" / ".gitignore").read_text())
+
+    def git(*args, cwd=source):
+        subprocess.run(["git", "-c", "user.name=t", "-c", "user.email=t@t", *args], cwd=cwd, check=True, capture_output=True)
+
+    git("init", "-q")
+    git("add", "-A")
+    git("commit", "-q", "-m", "results")
+    git("clone", "-q", str(source), str(tmp_path / "clone"), cwd=tmp_path)
+    cloned = tmp_path / "clone" / "experiments" / "results" / "kept"
+    kept = sorted(str(p.relative_to(cloned)) for p in cloned.rglob("*") if p.is_file())
+    assert kept == [f"RT1/ddpg/seed_{k}/{name}" for k, names in
+                    ((0, ["best_eval.npz", "checkpoint/state.json", "config.json", "done.json", "episodes.csv", "eval.csv"]),
+                     (1, ["best_eval.npz", "checkpoint/state.json", "config.json", "episodes.csv", "eval.csv"]))
+                    for name in names]  # fmt: skip
+    assert report(spec, cloned, tmp_path / "figures") == report(spec, out, tmp_path / "figures")
+
+    rows = {cfg.name: read_rows(cfg.folder(cloned) / "episodes.csv") for cfg in spec.runs()}
+    with pytest.raises(RunsFailedError) as caught:
+        run_spec(spec, cloned, executor="serial")
+    assert [r["episodes"] for r in caught.value.results] == [4]  # the finished run: skipped, not trained again
+    assert list(caught.value.failures) == [unfinished.name]
+    assert "checkpoint/model.zip and replay_buffer.pkl is missing" in caught.value.failures[unfinished.name]
+    assert {cfg.name: read_rows(cfg.folder(cloned) / "episodes.csv") for cfg in spec.runs()} == rows

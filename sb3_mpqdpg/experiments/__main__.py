@@ -10,8 +10,10 @@
 ``export`` writes the best-evaluated model of a variant (over its seeds) to ``--to`` (default
 ``trained_agents``) in rl_zoo3's layout (see ``sb3_mpqdpg.experiments.export``).
 
-Results go to ``--out`` (default ``~/sb3_mpqdpg_results/<spec name>``, outside the work tree so that
-long runs survive a fresh checkout). A second ``run`` skips finished runs and resumes the others.
+Results go to ``--out`` (default ``results/<spec name>`` beside the spec: ``experiments/results/publish``
+for ``experiments/publish.yml``). Git keeps a run's CSVs, evaluations and summaries there (so its numbers
+survive a new machine, see ``experiments/results/.gitignore``), not its models or replay buffer.
+A second ``run`` skips finished runs and resumes the others.
 A run that fails does not stop the others; ``run`` then exits with status 1, naming it.
 """
 
@@ -27,8 +29,9 @@ from sb3_mpqdpg.experiments.runner import RunsFailedError, run_spec
 from sb3_mpqdpg.experiments.spec import load_spec
 
 
-def default_out(name: str) -> Path:
-    return Path.home() / "sb3_mpqdpg_results" / name
+def default_out(spec_path: str | Path, name: str) -> Path:
+    """``results/<name>`` in the spec file's folder."""
+    return Path(spec_path).parent / "results" / name
 
 
 def parse_duration(text: str) -> float:
@@ -44,7 +47,7 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("command", choices=["run", "report", "export"])
     parser.add_argument("spec")
-    parser.add_argument("--out", default=None, help="results folder (default ~/sb3_mpqdpg_results/<name>)")
+    parser.add_argument("--out", default=None, help="results folder (default results/<name> beside the spec)")
     parser.add_argument("--address", default=None, help="address of an existing Ray cluster ('auto' to find it)")
     parser.add_argument("--num-cpus", type=int, default=None, help="runs at once on this machine (default: cores)")
     parser.add_argument("--executor", choices=["ray", "serial"], default="ray", help="'serial': no Ray, one run after the other")
@@ -67,7 +70,7 @@ def main(argv: list[str] | None = None) -> None:
         spec = load_spec(args.spec)
     except ValueError as exc:
         parser.error(str(exc))
-    out = Path(args.out) if args.out else default_out(spec.name)
+    out = Path(args.out) if args.out else default_out(args.spec, spec.name)
     if args.command == "run":
         try:
             time_limit = None if args.time_limit is None else parse_duration(args.time_limit)

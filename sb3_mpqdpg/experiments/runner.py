@@ -57,6 +57,7 @@ from sb3_mpqdpg.experiments.spec import RunConfig, Spec
 
 EPISODE_FIELDS = ["episode", "timesteps", "total_reward", "rms_error", "wall_time"]
 EVAL_FIELDS = ["episode", "timesteps", "eval_reward", "eval_rms_error"]
+CHECKPOINT_FILES = ("model.zip", "replay_buffer.pkl")  # what checkpoint/ holds beside state.json
 
 
 def _algo_class(algo: str):
@@ -198,6 +199,12 @@ def _train(cfg: RunConfig, out: str | Path, deadline: float | None = None) -> di
     ckpt.mkdir(exist_ok=True)
     state_file = ckpt / "state.json"
     state = json.loads(state_file.read_text()) if state_file.exists() else {"episodes": 0, "wall_time": 0.0, "resumes": 0}
+    missing = [name for name in CHECKPOINT_FILES if not (ckpt / name).exists()]
+    if state["episodes"] > 0 and missing:  # a clone of the results without the large files: keep its rows
+        raise FileNotFoundError(
+            f"{cfg.name}: checkpoint/state.json is at episode {state['episodes']} but checkpoint/{' and '.join(missing)} "
+            f"is missing (git keeps a run's CSVs, not its model: docs/experiments.md); bring the checkpoint from the "
+            f"machine that trained the run, or delete {folder} to train it again from episode 0")
     _truncate_csv(folder / "episodes.csv", EPISODE_FIELDS, state["episodes"])
     _truncate_csv(folder / "eval.csv", EVAL_FIELDS, state["episodes"])
     for episode, path in find_snapshots(folder):  # taken after the checkpoint: to be taken again
