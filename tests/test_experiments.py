@@ -604,7 +604,7 @@ def test_what_git_keeps_of_a_results_folder_rebuilds_the_report_and_resumes_noth
     """A results folder committed under experiments/results/ (its .gitignore as the repository's) and
     cloned elsewhere: the clone reports the same tables, skips the finished run, and refuses to train
     the unfinished one over its rows (its model and replay buffer are not in git)."""
-    from sb3_mpqdpg.experiments import RunsFailedError, run_one
+    from sb3_mpqdpg.experiments import RunsFailedError, export_agent, run_one
 
     spec = load_spec(write_spec(tmp_path, name="kept", episodes=4, seeds="[0, 1]", extra_variant=False, checkpoint_every=2))
     source = tmp_path / "source"
@@ -628,6 +628,8 @@ def test_what_git_keeps_of_a_results_folder_rebuilds_the_report_and_resumes_noth
                      (1, ["best_eval.npz", "checkpoint/state.json", "config.json", "episodes.csv", "eval.csv"]))
                     for name in names]  # fmt: skip
     assert report(spec, cloned, tmp_path / "figures") == report(spec, out, tmp_path / "figures")
+    with pytest.raises(ValueError, match="scored best .* is not here: export on the machine that trained it"):
+        export_agent(spec, cloned, "ddpg", "RT1", tmp_path / "agents")
 
     rows = {cfg.name: read_rows(cfg.folder(cloned) / "episodes.csv") for cfg in spec.runs()}
     with pytest.raises(RunsFailedError) as caught:

@@ -26,9 +26,9 @@ import json
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import yaml
 
+from sb3_mpqdpg.experiments.runner import best_evaluated
 from sb3_mpqdpg.experiments.spec import RunConfig, Spec
 
 
@@ -64,18 +64,15 @@ def best_run(spec: Spec, out: Path, variant: str, trajectory: str) -> tuple[RunC
     cfgs = [c for c in spec.runs() if c.variant == variant and c.trajectory == trajectory]
     if not cfgs:
         raise ValueError(f"spec {spec.name!r} does not run {variant!r} on trajectory {trajectory!r}")
-    best: tuple[RunConfig, dict[str, Any]] | None = None
-    for cfg in cfgs:
-        folder = cfg.folder(out)
-        if not ((folder / "best_eval.npz").exists() and (folder / "best_model.zip").exists()):
-            continue
-        with np.load(folder / "best_eval.npz") as data:
-            info = {"eval_reward": float(data["eval_reward"]), "episode": int(data["episode"])}
-        if best is None or info["eval_reward"] > best[1]["eval_reward"]:
-            best = (cfg, info)
-    if best is None:
-        raise ValueError(f"no run of {variant!r} on {trajectory} in {out} has a best_model.zip yet")
-    return best
+    found = best_evaluated(cfgs, out)
+    if found is None:
+        raise ValueError(f"no run of {variant!r} on {trajectory} in {out} has been evaluated yet")
+    cfg, best = found
+    info = {"eval_reward": float(best["eval_reward"]), "episode": int(best["episode"])}
+    if not (cfg.folder(out) / "best_model.zip").exists():  # a clone of the results: git keeps no models
+        raise ValueError(f"{cfg.name} scored best ({info['eval_reward']:.1f} at episode {info['episode']}) but "
+                         f"{cfg.folder(out) / 'best_model.zip'} is not here: export on the machine that trained it")  # fmt: skip
+    return cfg, info
 
 
 def export_agent(spec: Spec, out: str | Path, variant: str, trajectory: str, to: str | Path = "trained_agents",

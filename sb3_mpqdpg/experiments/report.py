@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sb3_mpqdpg.experiments.runner import is_finished
+from sb3_mpqdpg.experiments.runner import best_evaluated, is_finished, read_best_eval
 from sb3_mpqdpg.experiments.spec import RunConfig, Spec
 
 #: Table I of the paper: (R_best, R_av, STD-DEV_R, IR_n) per trajectory and algorithm.
@@ -231,10 +231,8 @@ def seeds_table(spec: Spec, out: Path) -> str:
 
 def _best_eval_text(folder: Path) -> str:
     """A run's best deterministic evaluation as ``"reward (episode)"``, ``"-"`` before its first."""
-    if not (folder / "best_eval.npz").exists():
-        return "-"
-    with np.load(folder / "best_eval.npz") as data:
-        return f"{float(data['eval_reward']):.1f} ({int(data['episode'])})"
+    best = read_best_eval(folder)
+    return "-" if best is None else f"{float(best['eval_reward']):.1f} ({int(best['episode'])})"
 
 
 def runs_table(spec: Spec, out: Path) -> str:
@@ -377,17 +375,13 @@ def figures(spec: Spec, out: Path, folder: Path) -> list[Path]:
         drew_reference = False
         for i, variant in enumerate(mine):
             cfgs = [c for c in spec.runs() if c.trajectory == trajectory and c.variant == variant]
-            best = None
+            found = best_evaluated(cfgs, out)
             for cfg in cfgs:
-                path = cfg.folder(out) / "best_eval.npz"
-                if path.exists():
-                    data = np.load(path)
-                    if best is None or float(data["eval_reward"]) > float(best["eval_reward"]):
-                        best = dict(data)
                 episodes, rewards = read_eval(cfg.folder(out))
                 if len(episodes):
                     ax_e.plot(episodes, _cost(rewards), color=f"C{i}", lw=0.8, alpha=0.8, label=variant if cfg is cfgs[0] else None)
-            if best is not None:
+            if found is not None:
+                best = found[1]
                 if not drew_reference:
                     ax8.plot(best["reference"][:, 0], best["reference"][:, 1], "k--", lw=1.2, label="reference")
                     drew_reference = True

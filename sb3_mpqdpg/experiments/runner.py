@@ -152,6 +152,23 @@ def find_snapshots(folder: str | Path) -> list[tuple[int, Path]]:
     return sorted(found)
 
 
+def read_best_eval(folder: str | Path) -> dict[str, np.ndarray] | None:
+    """A run's ``best_eval.npz`` (its best deterministic evaluation so far: ``eval_reward``, ``episode``
+    and the first start's ``state``, ``reference``, ``t``), None before its first evaluation."""
+    path = Path(folder) / "best_eval.npz"
+    if not path.exists():
+        return None
+    with np.load(path) as data:
+        return dict(data)
+
+
+def best_evaluated(cfgs: list[RunConfig], out: str | Path) -> tuple[RunConfig, dict[str, np.ndarray]] | None:
+    """Of ``cfgs`` (the seeds of a variant, say), the run whose best evaluation scored highest (the
+    first of equals), with its :func:`read_best_eval`; None where none has been evaluated yet."""
+    found = [(cfg, best) for cfg in cfgs if (best := read_best_eval(cfg.folder(Path(out)))) is not None]
+    return max(found, key=lambda item: float(item[1]["eval_reward"]), default=None)
+
+
 def is_finished(cfg: RunConfig, out: str | Path) -> bool:
     """Has the run written ``done.json`` for ``cfg.episodes`` (or more, or with no checkpoint to extend)?"""
     folder = cfg.folder(Path(out))
@@ -238,7 +255,8 @@ def _train(cfg: RunConfig, out: str | Path, deadline: float | None = None) -> di
         def _on_training_start(self) -> None:
             self.started = time.perf_counter() - state["wall_time"]
             self.errors: list[float] = []
-            self.best = float(np.load(best_file)["eval_reward"]) if best_file.exists() else -math.inf
+            best = read_best_eval(folder)
+            self.best = -math.inf if best is None else float(best["eval_reward"])
             self.finished: int | None = None
 
         def _on_step(self) -> bool:
