@@ -570,8 +570,12 @@ def test_policy_only_save_is_smaller_replays_the_same_and_leaves_the_model_as_it
 
 
 def test_snapshots_are_kept_every_k_episodes_and_retaken_after_a_resume(tmp_path, capsys):
+    import gymnasium as gym
+
     from sb3_mpqdpg import diagnostics
     from sb3_mpqdpg.baselines import PaperDDPG
+    from sb3_mpqdpg.evaluation import run_episode
+    from sb3_mpqdpg.experiments.runner import eval_starts
 
     path = write_spec(tmp_path, name="snap", episodes=4, seeds="[0]", extra_variant=False, checkpoint_every=2)
     path.write_text(path.read_text().replace("eval_episodes: 1\n", "eval_episodes: 1\nsnapshot_every: 2\n"))
@@ -581,10 +585,10 @@ def test_snapshots_are_kept_every_k_episodes_and_retaken_after_a_resume(tmp_path
     run_spec(spec, out, executor="serial")
     snapshots = cfg.folder(out) / "snapshots"
     assert sorted(p.name for p in snapshots.iterdir()) == ["episode_00002.zip", "episode_00004.zip"]
-    checkpoint = PaperDDPG.load(cfg.folder(out) / "checkpoint" / "model.zip", device="cpu")  # episode 4
-    obs = np.zeros((1, *checkpoint.observation_space.shape), dtype=np.float32)
-    last = PaperDDPG.load(snapshots / "episode_00004.zip", device="cpu")
-    np.testing.assert_array_equal(last.predict(obs, deterministic=True)[0], checkpoint.predict(obs, deterministic=True)[0])
+    last = PaperDDPG.load(snapshots / "episode_00004.zip", device="cpu")  # the policy evaluated at episode 4:
+    (start,) = eval_starts(cfg)
+    replay = run_episode(last, gym.make(cfg.env_id, **cfg.env_kwargs), seed=0, options=start)
+    assert replay.total_reward == float(read_rows(cfg.folder(out) / "eval.csv")[-1]["eval_reward"])
     (snapshots / "episode_00005.zip").write_bytes(b"taken after the last checkpoint, then lost in a crash")
     path.write_text(path.read_text().replace("episodes: 4", "episodes: 6"))
     run_spec(load_spec(path), out, executor="serial")  # extended from the checkpoint of episode 4
@@ -638,3 +642,22 @@ def test_what_git_keeps_of_a_results_folder_rebuilds_the_report_and_resumes_noth
     assert list(caught.value.failures) == [unfinished.name]
     assert "checkpoint/model.zip and replay_buffer.pkl is missing" in caught.value.failures[unfinished.name]
     assert {cfg.name: read_rows(cfg.folder(cloned) / "episodes.csv") for cfg in spec.runs()} == rows
+
+
+def test_a_run_stopped_and_resumed_twice_writes_what_an_uninterrupted_run_writes(tmp_path):
+    """Bit for bit (but for the wall times): the checkpoint holds every random generator and the
+    training env, so where a session ends does not change a run's numbers; for DDPG and MPQ-DPG."""
+    from sb3_mpqdpg.experiments import run_one
+
+    spec = load_spec(write_spec(tmp_path, name="same", episodes=6, seeds="[0]", checkpoint_every=2))
+    for cfg in spec.runs():
+        whole, cut = tmp_path / "whole", tmp_path / "cut"
+        run_one(cfg, whole)
+        assert run_one(cfg, cut, deadline=time.time())["episodes"] == 2
+        assert run_one(cfg, cut, deadline=time.time())["episodes"] == 4
+        assert run_one(cfg, cut)["resumes"] == 2
+        for name in ("episodes.csv", "eval.csv"):
+            expected, got = (read_rows(cfg.folder(o) / name) for o in (whole, cut))
+            for row in expected + got:
+                row.pop("wall_time", None)
+            assert got == expected and len(got) == {"episodes.csv": 6, "eval.csv": 3}[name], (cfg.name, name)

@@ -6,7 +6,8 @@ Each run writes into its folder ``OUT/<trajectory>/<variant>/seed_<k>/``:
   summed over resumes), one row per finished training episode (with exploration noise);
 - ``eval.csv``: every ``eval_every`` episodes, the deterministic policy (no noise) from
   ``eval_episodes`` fixed starts (RT1: the paper's fixed start first): mean total reward and RMS error;
-- ``checkpoint/``: model, replay buffer and ``state.json``, every ``checkpoint_every`` episodes;
+- ``checkpoint/``: model, replay buffer, ``random_state.pkl`` and ``state.json``, every ``checkpoint_every``
+  episodes and at the last;
 - ``best_eval.npz``: the best evaluation episode's path (for the trajectory figure), and
   ``best_model.zip``: the model (no replay buffer) as it was at that evaluation;
 - ``snapshots/episode_<k>.zip``: every ``snapshot_every`` episodes (0: never), the policy as it was
@@ -28,9 +29,12 @@ runs not started by then are left for the next ``run``.
 
 A second ``run`` skips runs with ``done.json`` and resumes the others from their last checkpoint,
 dropping CSV rows written after it. A finished run keeps its final checkpoint, so raising the spec's
-``episodes`` extends it (a curve that has not flattened yet goes on where it stopped). (A resumed run continues from the checkpoint's model, optimizer,
-replay buffer and noise state; its random streams restart from a seed derived from the episode, so it
-is not bit-identical to an uninterrupted run.)
+``episodes`` extends it (a curve that has not flattened yet goes on where it stopped). A resumed run
+continues from the checkpoint's model, optimizers, replay buffer, random generators and training env
+(``checkpoint/random_state.pkl``), taken after the training step that follows an episode's last
+transition, so it writes what an uninterrupted run writes, bit for bit (on the same machine and
+library versions; tested). A checkpoint without ``random_state.pkl`` (written before 2026-12-15)
+resumes with a fresh episode and generators reseeded from the episode number instead.
 """
 
 from __future__ import annotations
@@ -57,7 +61,8 @@ from sb3_mpqdpg.experiments.spec import RunConfig, Spec
 
 EPISODE_FIELDS = ["episode", "timesteps", "total_reward", "rms_error", "wall_time"]
 EVAL_FIELDS = ["episode", "timesteps", "eval_reward", "eval_rms_error"]
-CHECKPOINT_FILES = ("model.zip", "replay_buffer.pkl")  # what checkpoint/ holds beside state.json
+CHECKPOINT_FILES = ("model.zip", "replay_buffer.pkl")  # what checkpoint/ holds beside state.json ...
+RANDOM_STATE_FILE = "random_state.pkl"  # ... and this (none in checkpoints before 2026-12-15)
 
 
 def _algo_class(algo: str):
@@ -67,6 +72,43 @@ def _algo_class(algo: str):
     from sb3_mpqdpg.baselines import PaperDDPG
 
     return {"mpqdpg": MPQDPG, "ddpg_paper": PaperDDPG, "ddpg": DDPG, "td3": TD3}[algo]
+
+
+def _save_random_state(model, ckpt: Path) -> None:
+    """Write what a resumed run needs, beside the model and the replay buffer, to go on exactly as an
+    uninterrupted one: the global generators (numpy: the replay buffer's samples, the OU noise,
+    MPQ-DPG's draws; torch; python), the action space's (the warm-up actions), and the training env
+    itself (its generator, and the episode the vector env has already reset it to, with that
+    episode's first observation)."""
+    import random
+
+    import cloudpickle
+    import torch as th
+
+    saved = {"numpy": np.random.get_state(), "torch": th.get_rng_state(), "python": random.getstate(),
+             "action_space": model.action_space.np_random.bit_generator.state, "env": model.get_env().envs[0],
+             "last_obs": model._last_obs, "last_episode_starts": model._last_episode_starts}  # fmt: skip
+    (ckpt / RANDOM_STATE_FILE).write_bytes(cloudpickle.dumps(saved))
+
+
+def _load_random_state(ckpt: Path) -> dict[str, Any] | None:
+    import cloudpickle
+
+    path = ckpt / RANDOM_STATE_FILE
+    return cloudpickle.loads(path.read_bytes()) if path.exists() else None
+
+
+def _restore_random_state(model, saved: dict[str, Any]) -> None:
+    """After ``load`` (which reseeds everything with the run's seed): the generators as they were."""
+    import random
+
+    import torch as th
+
+    np.random.set_state(saved["numpy"])
+    th.set_rng_state(saved["torch"])
+    random.setstate(saved["python"])
+    model.action_space.np_random.bit_generator.state = saved["action_space"]
+    model._last_obs, model._last_episode_starts = saved["last_obs"], saved["last_episode_starts"]
 
 
 def _write_json(path: Path, data: dict) -> None:
@@ -236,10 +278,16 @@ def _train(cfg: RunConfig, out: str | Path, deadline: float | None = None) -> di
     steps_per_episode = env.unwrapped.episode_steps
     resumed = state["episodes"] > 0
     if resumed:
+        saved = _load_random_state(ckpt)
+        if saved is not None:  # the training env as it was, reset to the episode the run goes on with
+            env = saved["env"]
         model = algo.load(ckpt / "model.zip", env=env, device="cpu", tensorboard_log=str(folder / "tensorboard"))
         model.load_replay_buffer(ckpt / "replay_buffer.pkl")
-        model.get_env().seed(cfg.seed + 7919 * state["episodes"])
-        model._last_obs = None  # start a fresh episode
+        if saved is not None:
+            _restore_random_state(model, saved)
+        else:  # a checkpoint written before random_state.pkl was (2026-12-15): a fresh episode, reseeded
+            model.get_env().seed(cfg.seed + 7919 * state["episodes"])
+            model._last_obs = None
         state["resumes"] += 1
     else:
         n_actions = int(np.prod(env.action_space.shape))
@@ -251,6 +299,7 @@ def _train(cfg: RunConfig, out: str | Path, deadline: float | None = None) -> di
 
     class Recorder(BaseCallback):
         stopped = False  # checkpointed past the deadline (set at the checkpoint)
+        checkpoint_due = False  # an episode to checkpoint has ended: at the next rollout's start
 
         def _on_training_start(self) -> None:
             self.started = time.perf_counter() - state["wall_time"]
@@ -289,13 +338,23 @@ def _train(cfg: RunConfig, out: str | Path, deadline: float | None = None) -> di
                 path = snapshot_path(folder, episode)
                 path.parent.mkdir(exist_ok=True)
                 save_policy_only(self.model, path)
-            if episode % cfg.checkpoint_every == 0 or episode == cfg.episodes:  # the last: a run can be extended
-                state["wall_time"] = time.perf_counter() - self.started
-                self.model.save(ckpt / "model.zip")
-                self.model.save_replay_buffer(ckpt / "replay_buffer.pkl")
-                _write_json(state_file, state)
-                self.checkpointed_timesteps = self.num_timesteps
-                self.stopped = deadline is not None and time.time() >= deadline and episode < cfg.episodes
+            # the last too, after learn() (a run can be extended)
+            self.checkpoint_due = episode % cfg.checkpoint_every == 0 and episode < cfg.episodes
+
+        def _on_rollout_start(self) -> None:
+            # after the training step that follows the episode's last transition, before the next step
+            if self.checkpoint_due:
+                self.checkpoint_due = False
+                self.checkpoint()
+                self.stopped = deadline is not None and time.time() >= deadline
+
+        def checkpoint(self) -> None:
+            state["wall_time"] = time.perf_counter() - self.started
+            self.model.save(ckpt / "model.zip")
+            self.model.save_replay_buffer(ckpt / "replay_buffer.pkl")
+            _save_random_state(self.model, ckpt)
+            _write_json(state_file, state)
+            self.checkpointed_timesteps = self.num_timesteps
 
         def _evaluate(self, episode: int) -> None:
             records = [run_episode(self.model, eval_env, seed=s if isinstance(s, int) else 0,
@@ -317,6 +376,8 @@ def _train(cfg: RunConfig, out: str | Path, deadline: float | None = None) -> di
             model.learn(remaining, callback=recorder, reset_num_timesteps=not resumed, tb_log_name="run", log_interval=10)
     if recorder.stopped:
         return _summary(cfg, state, recorder.checkpointed_timesteps, state["wall_time"], stopped=True)
+    if remaining > 0:
+        recorder.checkpoint()  # the last episode's
     model.save(folder / "model.zip")
     with open(folder / "episodes.csv", newline="") as f:
         rows = list(csv.DictReader(f))
