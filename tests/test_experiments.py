@@ -193,6 +193,20 @@ def test_partial_results_are_reported_as_missing(tmp_path):
     assert "| ddpg | 1 | 2 | -9.0 | -9.5 |" in table  # no seed has finished: the partial one, as far as it goes
 
 
+def test_no_ir_against_or_of_a_row_no_seed_has_finished(tmp_path):
+    spec = load_spec(write_spec(tmp_path, name="early", episodes=3, seeds="[0]"))
+    out = tmp_path / "out"
+    for cfg, rewards in zip(spec.runs(), ([-90, -60], [-90, -30, -30])):  # DDPG 2 of 3 episodes, n = 2 done
+        folder = cfg.folder(out)
+        folder.mkdir(parents=True)
+        (folder / "episodes.csv").write_text("episode,timesteps,total_reward,rms_error,wall_time\n"
+                                             + "".join(f"{i + 1},{50 * (i + 1)},{x},1,{i}\n" for i, x in enumerate(rewards)))  # fmt: skip
+    (spec.runs()[1].folder(out) / "done.json").write_text("{}")
+    table = markdown_table(spec, out)
+    assert "| ddpg | 1 | 2 | -60.0 | -75.0 | 15.0 | - |" in table and "| mpqdpg-n2 | 1 | 3 | -30.0 | -30.0 | 0.0 | - |" in table
+    assert report(spec, tmp_path / "not-started", tmp_path / "figures").count("0 of 3 episodes") == 2
+
+
 def test_a_seed_still_running_does_not_shorten_the_finished_seeds_row(tmp_path):
     spec = load_spec(write_spec(tmp_path, name="running", episodes=6, extra_variant=False))
     out = tmp_path / "out"

@@ -88,6 +88,7 @@ class Row:
     R: np.ndarray  # [episodes] seed-averaged total reward
     per_seed: np.ndarray  # [seeds, episodes]
     seed_ids: tuple[int, ...] = ()  # the seeds of per_seed, in order
+    complete: bool = True  # its seeds have all their episodes (else: no seed has, the row goes as far as they do)
 
     @property
     def window(self) -> np.ndarray:
@@ -110,7 +111,7 @@ class Row:
         keep = [i for i, k in enumerate(self.seed_ids) if k in seeds]
         per_seed = self.per_seed[keep]
         return Row(self.variant, self.trajectory, len(keep), self.episodes, per_seed.mean(axis=0), per_seed,
-                   tuple(self.seed_ids[i] for i in keep))  # fmt: skip
+                   tuple(self.seed_ids[i] for i in keep), self.complete)  # fmt: skip
 
 
 def table_rows(spec: Spec, out: Path) -> tuple[dict[tuple[str, str], Row], list[str]]:
@@ -131,7 +132,7 @@ def table_rows(spec: Spec, out: Path) -> tuple[dict[tuple[str, str], Row], list[
             continue
         n = min(len(s) for s, _ in kept)
         per_seed = np.stack([s[:n] for s, _ in kept])
-        rows[key] = Row(key[1], key[0], len(kept), n, per_seed.mean(axis=0), per_seed, tuple(k for _, k in kept))
+        rows[key] = Row(key[1], key[0], len(kept), n, per_seed.mean(axis=0), per_seed, tuple(k for _, k in kept), any(complete))
     return rows, missing
 
 
@@ -259,7 +260,8 @@ def runs_table(spec: Spec, out: Path) -> str:
 
 
 def improvement_rate(row: Row, baseline: Row | None) -> float | None:
-    if baseline is None or baseline.R_av == 0:
+    """IR_n = 1 - R_av(row) / R_av(baseline); None where a row is still partial (no seed finished)."""
+    if baseline is None or baseline.R_av == 0 or not (row.complete and baseline.complete):
         return None
     return 1.0 - row.R_av / baseline.R_av
 
@@ -404,5 +406,6 @@ def report(spec: Spec, out: Path, figures_folder: Path | None = None) -> str:
     text += "\n" + runs_table(spec, out)
     paths = figures(spec, out, figures_folder or (out / "figures"))
     text += "\nFigures:\n\n" + "\n".join(f"- {p}" for p in paths) + "\n"
+    out.mkdir(parents=True, exist_ok=True)  # a spec none of whose runs has started
     (out / "report.md").write_text(text)
     return text
