@@ -378,10 +378,12 @@ def figures(spec: Spec, out: Path, folder: Path) -> list[Path]:
         for i, variant in enumerate(mine):
             cfgs = [c for c in spec.runs() if c.trajectory == trajectory and c.variant == variant]
             found = best_evaluated(cfgs, out)
+            label = variant  # on the variant's first seed with evaluations (seed 0 may not have run yet)
             for cfg in cfgs:
                 episodes, rewards = read_eval(cfg.folder(out))
                 if len(episodes):
-                    ax_e.plot(episodes, _cost(rewards), color=f"C{i}", lw=0.8, alpha=0.8, label=variant if cfg is cfgs[0] else None)
+                    ax_e.plot(episodes, _cost(rewards), color=f"C{i}", lw=0.8, alpha=0.8, marker="." if len(episodes) == 1 else None, label=label)
+                    label = None
             if found is not None:
                 best = found[1]
                 if not drew_reference:
