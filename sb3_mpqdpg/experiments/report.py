@@ -385,7 +385,7 @@ def figures(spec: Spec, out: Path, folder: Path) -> list[Path]:
                     ax_e.plot(episodes, _cost(rewards), color=f"C{i}", lw=0.8, alpha=0.8, marker="." if len(episodes) == 1 else None, label=label)
                     label = None
             if found is not None:
-                best = found[1]
+                _, best = found
                 if not drew_reference:
                     ax8.plot(best["reference"][:, 0], best["reference"][:, 1], "k--", lw=1.2, label="reference")
                     drew_reference = True
