@@ -36,9 +36,10 @@ benchmark: $(STAMP)
 # Rebuild docs/results/{publish,learns_better}_report.md, their figures, and the saturation of every
 # run's policy snapshots (docs/results/snapshots.md) from the runs under $(RESULTS), as they stand
 # (a run folder copied in from another spec, whose config.json names that spec, is read there only).
-# A run's reading is kept in its snapshots/saturation.md and redone only when a snapshot or
-# sb3_mpqdpg/diagnostics.py is newer (rm $(RESULTS)/*/*/*/seed_*/snapshots/saturation.md redoes all),
-# and never where the snapshots themselves are not here (a clone: git keeps the readings, not the policies).
+# A run's reading is kept in its snapshots/saturation.md; a snapshot newer than it (or all, where
+# sb3_mpqdpg/diagnostics.py is newer) is read again, and the rows of snapshots no longer here are kept
+# (a clone, or a run carried without its early snapshots: git keeps the readings, not the policies;
+# rm $(RESULTS)/*/*/*/seed_*/snapshots/saturation.md redoes every reading whose snapshots are here).
 results: $(STAMP)
 	for spec in publish learns_better; do \
 	  $(PY) -m sb3_mpqdpg.experiments report experiments/$$spec.yml --out $(RESULTS)/$$spec \
@@ -53,7 +54,7 @@ results: $(STAMP)
 	    cache=$$run/snapshots/saturation.md; \
 	    if [ -n "$$(find $$run/snapshots -name '*.zip')" ] && { [ ! -f $$cache ] || \
 	       [ sb3_mpqdpg/diagnostics.py -nt $$cache ] || [ -n "$$(find $$run/snapshots -name '*.zip' -newer $$cache)" ]; }; then \
-	      $(PY) -m sb3_mpqdpg.diagnostics --snapshots $$run > $$cache.tmp || exit 1; mv $$cache.tmp $$cache; \
+	      $(PY) -m sb3_mpqdpg.diagnostics --snapshots $$run --update-cache > /dev/null || exit 1; \
 	    fi; \
 	    cat $$cache; echo; \
 	  done; } > docs/results/snapshots.md

@@ -26,6 +26,8 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
+import os
 from pathlib import Path
 from typing import Any
 
@@ -96,16 +98,49 @@ def markdown(label: str, result: dict[str, list[dict[str, Any]]], level: float =
     return "\n".join(lines)
 
 
-def over_training(run_folder: str | Path, start: dict | str | None = "fixed", samples: int = 200, seed: int = 0) -> str:
+READING_FILE = "saturation.md"  # a run's reading of its snapshots from the fixed start, kept in snapshots/
+
+
+def _cached_rows(run_folder: Path) -> dict[int, tuple[str, float]]:
+    """The rows of ``snapshots/saturation.md`` that are still the run's, by episode, each with the
+    time it was read (the cache's mtime; -inf where this module is newer than the cache: a snapshot
+    still here is read again), none past the run's checkpoint (snapshots taken after it are taken
+    again when the run resumes)."""
+    cache = run_folder / "snapshots" / READING_FILE
+    if not cache.exists():
+        return {}
+    mtime = cache.stat().st_mtime
+    if Path(__file__).stat().st_mtime > mtime:
+        mtime = -math.inf
+    state_file = run_folder / "checkpoint" / "state.json"
+    last = json.loads(state_file.read_text())["episodes"] if state_file.exists() else math.inf
+    rows = {}
+    for line in cache.read_text().splitlines():
+        first = line.split("|")[1].strip() if line.startswith("| ") else ""
+        if first.isdigit() and int(first) <= last:
+            rows[int(first)] = (line, mtime)
+    return rows
+
+
+def over_training(run_folder: str | Path, start: dict | str | None = "fixed", samples: int = 200, seed: int = 0,
+                  update_cache: bool = False) -> str:
     """A markdown table of a run's snapshots (see the module docstring), each one's own episode from
-    ``start``: ``"fixed"`` (the trajectory's fixed start), a start dict, or None (a random start)."""
+    ``start``: ``"fixed"`` (the trajectory's fixed start), a start dict, or None (a random start).
+
+    ``update_cache`` (fixed start only): read only the snapshots that ``snapshots/saturation.md``
+    has no row for or that are newer than it, keep its rows for snapshots no longer here (a clone,
+    or a run carried to another machine without its early snapshots), and write the table there.
+    """
     run_folder = Path(run_folder).expanduser()
     config_file = run_folder / "config.json"
     if not config_file.exists():
         raise ValueError(f"{run_folder} is not an experiment run folder (no config.json)")
+    if update_cache and start != "fixed":
+        raise ValueError(f"update_cache keeps the reading from the fixed start only, got start={start!r}")
     config = json.loads(config_file.read_text())
     snapshots = find_snapshots(run_folder)
-    if not snapshots:
+    cached = _cached_rows(run_folder) if update_cache else {}
+    if not snapshots and not cached:
         raise ValueError(f"{run_folder} has no snapshots/episode_<k>.zip (run its spec with snapshot_every > 0)")
     env_id = f"RemusTracking-{config['trajectory']}-v0"
     where = "the fixed start" if start == "fixed" else "a random start" if start is None else f"{start}"
@@ -114,18 +149,30 @@ def over_training(run_folder: str | Path, start: dict | str | None = "fixed", sa
     lines = [f"### {config['trajectory']} / {config['variant']} / seed {config['seed']}", "",
              f"(own episode from {where}; saturated: actor output beyond +-{SATURATION_LEVEL})", "",
              "| episode | actors' saturation, thrust/rudder % (per actor) | policy rudder range |", "|---|---|---|"]  # fmt: skip
+    table = {episode: line for episode, (line, _) in cached.items()}
     for episode, path in snapshots:
+        if episode in cached and path.stat().st_mtime <= cached[episode][1]:
+            continue  # read already, and not taken again since
         rows = diagnose(f"{config['algo']}:{path}", env_id, start, samples, seed)["own episode"]
         actors = ", ".join(f"{100 * r['saturated'][0]:.0f}/{100 * r['saturated'][1]:.0f}" for r in rows[:-1] or rows)
         policy = rows[-1]
-        lines.append(f"| {episode} | {actors} | [{policy['low'][1]:+.2f}, {policy['high'][1]:+.2f}] |")
-    return "\n".join(lines)
+        table[episode] = f"| {episode} | {actors} | [{policy['low'][1]:+.2f}, {policy['high'][1]:+.2f}] |"
+    text = "\n".join([*lines, *(table[k] for k in sorted(table))])
+    if update_cache:
+        cache = run_folder / "snapshots" / READING_FILE
+        tmp = cache.with_suffix(".tmp")
+        tmp.write_text(text + "\n")
+        os.replace(tmp, cache)
+    return text
 
 
 def main(argv: list[str] | None = None) -> dict[str, dict[str, list[dict[str, Any]]]]:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("models", nargs="*", help="saved models [LABEL=][algo:]path.zip")
     parser.add_argument("--snapshots", metavar="RUN_FOLDER", help="an experiment run's folder: one line per policy snapshot")
+    parser.add_argument("--update-cache", action="store_true",
+                        help="with --snapshots: read only the snapshots its snapshots/saturation.md lacks (or newer than it), "
+                             "keep its rows for snapshots no longer there, and write it")  # fmt: skip
     parser.add_argument("--env", default="RemusTracking-RT1-v0")
     parser.add_argument("--start", default="fixed",
                         help="'fixed' (the trajectory's fixed start, default), 'paper', 'random' or x,y,psi,u,v,r")  # fmt: skip
@@ -138,7 +185,8 @@ def main(argv: list[str] | None = None) -> dict[str, dict[str, list[dict[str, An
         parser.error("give saved models, or --snapshots RUN_FOLDER")
     try:
         if args.snapshots:
-            print(over_training(args.snapshots, "fixed" if args.start == "fixed" else parse_start(args.start), args.samples, args.seed))
+            start = "fixed" if args.start == "fixed" else parse_start(args.start)
+            print(over_training(args.snapshots, start, args.samples, args.seed, update_cache=args.update_cache))
             if not args.models:
                 return {}
         if args.start == "fixed":

@@ -226,8 +226,9 @@ def test_the_serial_progress_display_counts_episodes_written(tmp_path, capsys):
     spec = load_spec(write_spec(tmp_path, name="shown", episodes=2, seeds="[0]"))
     run_spec(spec, tmp_path / "out", executor="serial")
     err = capsys.readouterr().err
-    assert "episodes=0/4, running=RT1/ddpg/seed_0" in err and "episodes=2/4, running=RT1/ddpg/seed_0" in err
-    assert "episodes=4/4, running=RT1/mpqdpg-n2/seed_0" in err and "2/2" in err  # runs done / in the spec
+    assert "episodes=0/4, running=RT1/ddpg/seed_0" in err and "episodes=2/4, running=RT1/mpqdpg-n2/seed_0" in err
+    assert "episodes=4/4, running=none" in err and "2/2" in err  # runs done / in the spec
+    assert "episodes=4/4, running=RT1" not in err  # a run that has ended is not shown as running
 
 
 def test_a_killed_run_resumes_from_its_checkpoint(tmp_path):
@@ -310,6 +311,7 @@ def test_no_run_starts_after_the_time_limit(tmp_path, capsys):
     err = capsys.readouterr().err
     for cfg in spec.runs():
         assert err.count(f"not started {cfg.name}: the time limit has passed") == 2
+        assert f"running={cfg.name}" not in err  # the progress bar does not show it as running either
         assert not (cfg.folder(out) / "episodes.csv").exists()
     with pytest.raises(ValueError, match="time_limit"):
         run_spec(spec, out, executor="serial", time_limit=-1)
@@ -675,3 +677,86 @@ def test_a_run_stopped_and_resumed_twice_writes_what_an_uninterrupted_run_writes
             for row in expected + got:
                 row.pop("wall_time", None)
             assert got == expected and len(got) == {"episodes.csv": 6, "eval.csv": 3}[name], (cfg.name, name)
+
+
+@pytest.mark.parametrize("crash_at", ["random_state", "swap"])
+def test_a_crash_while_a_checkpoint_is_written_loses_nothing(tmp_path, monkeypatch, crash_at):
+    """The process dies in its second checkpoint: after the model and the replay buffer of episode 4
+    are written (but not the rest), or between the renames that swap the new checkpoint in. The next
+    run resumes from a whole checkpoint and writes what an uninterrupted run writes."""
+    from sb3_mpqdpg.experiments import run_one, runner
+
+    spec = load_spec(write_spec(tmp_path, name="crash", episodes=6, seeds="[0]", extra_variant=False, checkpoint_every=2))
+    (cfg,) = spec.runs()
+    whole, cut = tmp_path / "whole", tmp_path / "cut"
+    run_one(cfg, whole)
+
+    class Crash(Exception):
+        pass
+
+    calls = {"n": 0}
+    if crash_at == "random_state":
+        original = runner._save_random_state
+
+        def crashing(model, ckpt):
+            calls["n"] += 1
+            if calls["n"] == 2:
+                raise Crash
+            original(model, ckpt)
+
+        monkeypatch.setattr(runner, "_save_random_state", crashing)
+    else:
+        original = os.replace
+
+        def crashing(src, dst):
+            if Path(src).name == "checkpoint.new":
+                calls["n"] += 1
+                if calls["n"] == 2:
+                    raise Crash
+            original(src, dst)
+
+        monkeypatch.setattr(runner.os, "replace", crashing)
+    with pytest.raises(Crash):
+        run_one(cfg, cut)
+    monkeypatch.undo()
+    assert not (cfg.folder(cut) / "done.json").exists()
+    assert run_one(cfg, cut)["resumes"] == 1
+    assert sorted(p.name for p in cfg.folder(cut).iterdir() if p.name.startswith("checkpoint")) == ["checkpoint"]
+    for name in ("episodes.csv", "eval.csv"):
+        expected, got = (read_rows(cfg.folder(o) / name) for o in (whole, cut))
+        for row in expected + got:
+            row.pop("wall_time", None)
+        assert got == expected and len(got) == {"episodes.csv": 6, "eval.csv": 3}[name], name
+
+
+def test_the_snapshot_reading_cache_keeps_rows_of_snapshots_gone_and_rereads_newer_ones(tmp_path):
+    from sb3_mpqdpg import diagnostics
+
+    path = write_spec(tmp_path, name="cache", episodes=4, seeds="[0]", extra_variant=False, checkpoint_every=2)
+    path.write_text(path.read_text().replace("eval_episodes: 1\n", "eval_episodes: 1\nsnapshot_every: 2\n"))
+    (cfg,) = load_spec(path).runs()
+    out = tmp_path / "out"
+    run_spec(load_spec(path), out, executor="serial")
+    folder = cfg.folder(out)
+    snapshots, cache = folder / "snapshots", folder / "snapshots" / "saturation.md"
+
+    def rows(table):
+        return {int(line.split("|")[1]): line for line in table.splitlines() if line[:3] in ("| 2", "| 4", "| 8")}
+
+    full = diagnostics.over_training(folder, samples=10, update_cache=True)
+    assert cache.read_text() == full + "\n" and sorted(rows(full)) == [2, 4]
+    spare = tmp_path / "episode_2.zip"
+    spare.write_bytes((snapshots / "episode_00002.zip").read_bytes())
+    (snapshots / "episode_00002.zip").unlink()  # carried to another machine without it, say
+    assert sorted(rows(diagnostics.over_training(folder, samples=10))) == [4]
+    assert diagnostics.over_training(folder, samples=10, update_cache=True) == full  # its row kept
+    cache.write_text(cache.read_text() + "| 8 | 0/0 | [-0.10, +0.10] |\n")  # read before a crash lost episode 8
+    assert diagnostics.over_training(folder, samples=10, update_cache=True) == full  # past the checkpoint: dropped
+
+    (snapshots / "episode_00004.zip").write_bytes(spare.read_bytes())  # episode 4 taken again (another policy)
+    later = cache.stat().st_mtime + 10
+    os.utime(snapshots / "episode_00004.zip", (later, later))
+    again = rows(diagnostics.over_training(folder, samples=10, update_cache=True))
+    assert again[2] == rows(full)[2] and again[4] == rows(full)[2].replace("| 2 |", "| 4 |", 1)
+    with pytest.raises(ValueError, match="fixed start only"):
+        diagnostics.over_training(folder, start=None, update_cache=True)

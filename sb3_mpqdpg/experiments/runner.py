@@ -7,7 +7,8 @@ Each run writes into its folder ``OUT/<trajectory>/<variant>/seed_<k>/``:
 - ``eval.csv``: every ``eval_every`` episodes, the deterministic policy (no noise) from
   ``eval_episodes`` fixed starts (RT1: the paper's fixed start first): mean total reward and RMS error;
 - ``checkpoint/``: model, replay buffer, ``random_state.pkl`` and ``state.json``, every ``checkpoint_every``
-  episodes and at the last;
+  episodes and at the last; written whole into ``checkpoint.new/`` and swapped in by renames, so a
+  crash while it is written leaves the previous checkpoint (or the new one, complete), never a mix;
 - ``best_eval.npz``: the best evaluation episode's path (for the trajectory figure), and
   ``best_model.zip``: the model (no replay buffer) as it was at that evaluation;
 - ``snapshots/episode_<k>.zip``: every ``snapshot_every`` episodes (0: never), the policy as it was
@@ -109,6 +110,37 @@ def _restore_random_state(model, saved: dict[str, Any]) -> None:
     random.setstate(saved["python"])
     model.action_space.np_random.bit_generator.state = saved["action_space"]
     model._last_obs, model._last_episode_starts = saved["last_obs"], saved["last_episode_starts"]
+
+
+def _recover_checkpoint(ckpt: Path) -> None:
+    """Finish or undo a checkpoint that a crash interrupted (see :func:`_swap_checkpoint`): a complete
+    ``checkpoint.new/`` (its ``state.json`` is written last) left where ``checkpoint/`` was moved
+    aside becomes the checkpoint, else the one moved aside goes back; what is left over goes."""
+    import shutil
+
+    new, old = ckpt.with_name(ckpt.name + ".new"), ckpt.with_name(ckpt.name + ".old")
+    if not ckpt.exists():
+        if (new / "state.json").exists():
+            os.replace(new, ckpt)
+        elif old.exists():
+            os.replace(old, ckpt)
+    for leftover in (new, old):
+        shutil.rmtree(leftover, ignore_errors=True)
+
+
+def _swap_checkpoint(new: Path, ckpt: Path) -> None:
+    """Put the complete ``new`` folder in the place of ``ckpt``: ``ckpt`` is moved aside, ``new``
+    renamed to it, the old one removed. Each step is a rename, so a crash at any point leaves a whole
+    checkpoint (the old or the new) for :func:`_recover_checkpoint`, never a newer model beside an
+    older ``state.json``."""
+    import shutil
+
+    old = ckpt.with_name(ckpt.name + ".old")
+    shutil.rmtree(old, ignore_errors=True)
+    if ckpt.exists():
+        os.replace(ckpt, old)
+    os.replace(new, ckpt)
+    shutil.rmtree(old, ignore_errors=True)
 
 
 def _write_json(path: Path, data: dict) -> None:
@@ -255,6 +287,7 @@ def _train(cfg: RunConfig, out: str | Path, deadline: float | None = None) -> di
     done_file.unlink(missing_ok=True)  # the spec may ask for more episodes: go on from the final checkpoint
     th.set_num_threads(1)
     ckpt = folder / "checkpoint"
+    _recover_checkpoint(ckpt)
     ckpt.mkdir(exist_ok=True)
     state_file = ckpt / "state.json"
     state = json.loads(state_file.read_text()) if state_file.exists() else {"episodes": 0, "wall_time": 0.0, "resumes": 0}
@@ -272,15 +305,16 @@ def _train(cfg: RunConfig, out: str | Path, deadline: float | None = None) -> di
     _write_json(folder / "config.json", asdict(cfg))
 
     algo = _algo_class(cfg.algo)
-    env = Monitor(gym.make(cfg.env_id, **cfg.env_kwargs))  # totals in the paper's units ...
-    if cfg.reward_scale != 1.0:  # ... whatever the algorithm learns from
-        env = gym.wrappers.TransformReward(env, lambda r: cfg.reward_scale * r)
-    steps_per_episode = env.unwrapped.episode_steps
     resumed = state["episodes"] > 0
+    saved = _load_random_state(ckpt) if resumed else None
+    if saved is not None:  # the training env as it was, reset to the episode the run goes on with
+        env = saved["env"]
+    else:
+        env = Monitor(gym.make(cfg.env_id, **cfg.env_kwargs))  # totals in the paper's units ...
+        if cfg.reward_scale != 1.0:  # ... whatever the algorithm learns from
+            env = gym.wrappers.TransformReward(env, lambda r: cfg.reward_scale * r)
+    steps_per_episode = env.unwrapped.episode_steps
     if resumed:
-        saved = _load_random_state(ckpt)
-        if saved is not None:  # the training env as it was, reset to the episode the run goes on with
-            env = saved["env"]
         model = algo.load(ckpt / "model.zip", env=env, device="cpu", tensorboard_log=str(folder / "tensorboard"))
         model.load_replay_buffer(ckpt / "replay_buffer.pkl")
         if saved is not None:
@@ -349,11 +383,17 @@ def _train(cfg: RunConfig, out: str | Path, deadline: float | None = None) -> di
                 self.stopped = deadline is not None and time.time() >= deadline
 
         def checkpoint(self) -> None:
+            import shutil
+
             state["wall_time"] = time.perf_counter() - self.started
-            self.model.save(ckpt / "model.zip")
-            self.model.save_replay_buffer(ckpt / "replay_buffer.pkl")
-            _save_random_state(self.model, ckpt)
-            _write_json(state_file, state)
+            new = ckpt.with_name(ckpt.name + ".new")  # written whole, then swapped in
+            shutil.rmtree(new, ignore_errors=True)
+            new.mkdir()
+            self.model.save(new / "model.zip")
+            self.model.save_replay_buffer(new / "replay_buffer.pkl")
+            _save_random_state(self.model, new)
+            _write_json(new / "state.json", state)  # last: a checkpoint.new with it is complete
+            _swap_checkpoint(new, ckpt)
             self.checkpointed_timesteps = self.num_timesteps
 
         def _evaluate(self, episode: int) -> None:
@@ -490,6 +530,9 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
 
     if executor == "serial":
         for cfg in todo:
+            if deadline is not None and time.time() >= deadline:  # not started: not shown as running
+                collect(cfg, None)
+                continue
             show(cfg.name)
             stop = threading.Event()  # the run trains in this thread: another one keeps the display moving
             ticker = threading.Thread(target=tick, args=(stop, cfg.name), daemon=True)
@@ -503,7 +546,7 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
             finally:
                 stop.set()
                 ticker.join()
-                show(cfg.name)
+        show("none")
         return finish()
     if executor != "ray":
         raise ValueError(f"executor must be 'ray' or 'serial', got {executor!r}")
@@ -527,4 +570,5 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
                 skip(cfg, error)
             except Exception as error:  # noqa: BLE001
                 fail(cfg, error)
+    show(0)
     return finish()
