@@ -27,7 +27,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 from pathlib import Path
 from typing import Any
 
@@ -39,7 +38,7 @@ import sb3_mpqdpg  # noqa: F401  (registers the env ids)
 from envs.trajectories import FIXED_STARTS, PAPER_FIXED_START
 from sb3_mpqdpg.evaluate import load_model, parse_start, split_label
 from sb3_mpqdpg.evaluation import run_episode
-from sb3_mpqdpg.experiments.runner import find_snapshots
+from sb3_mpqdpg.experiments.runner import find_snapshots, write_text_atomic
 from sb3_mpqdpg.mpqdpg.mpqdpg import SATURATION_LEVEL
 
 
@@ -159,10 +158,7 @@ def over_training(run_folder: str | Path, start: dict | str | None = "fixed", sa
         table[episode] = f"| {episode} | {actors} | [{policy['low'][1]:+.2f}, {policy['high'][1]:+.2f}] |"
     text = "\n".join([*lines, *(table[k] for k in sorted(table))])
     if update_cache:
-        cache = run_folder / "snapshots" / READING_FILE
-        tmp = cache.with_suffix(".tmp")
-        tmp.write_text(text + "\n")
-        os.replace(tmp, cache)
+        write_text_atomic(run_folder / "snapshots" / READING_FILE, text + "\n")
     return text
 
 

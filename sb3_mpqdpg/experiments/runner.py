@@ -47,6 +47,7 @@ import fnmatch
 import json
 import math
 import os
+import shutil
 import sys
 import threading
 import time
@@ -112,13 +113,16 @@ def _restore_random_state(model, saved: dict[str, Any]) -> None:
     model._last_obs, model._last_episode_starts = saved["last_obs"], saved["last_episode_starts"]
 
 
+def _beside(ckpt: Path) -> tuple[Path, Path]:
+    """``checkpoint.new/`` (a checkpoint being written) and ``checkpoint.old/`` (the one it replaces)."""
+    return ckpt.with_name(ckpt.name + ".new"), ckpt.with_name(ckpt.name + ".old")
+
+
 def _recover_checkpoint(ckpt: Path) -> None:
-    """Finish or undo a checkpoint that a crash interrupted (see :func:`_swap_checkpoint`): a complete
+    """Finish or undo a checkpoint that a crash interrupted (see :func:`_write_checkpoint`): a complete
     ``checkpoint.new/`` (its ``state.json`` is written last) left where ``checkpoint/`` was moved
     aside becomes the checkpoint, else the one moved aside goes back; what is left over goes."""
-    import shutil
-
-    new, old = ckpt.with_name(ckpt.name + ".new"), ckpt.with_name(ckpt.name + ".old")
+    new, old = _beside(ckpt)
     if not ckpt.exists():
         if (new / "state.json").exists():
             os.replace(new, ckpt)
@@ -128,25 +132,34 @@ def _recover_checkpoint(ckpt: Path) -> None:
         shutil.rmtree(leftover, ignore_errors=True)
 
 
-def _swap_checkpoint(new: Path, ckpt: Path) -> None:
-    """Put the complete ``new`` folder in the place of ``ckpt``: ``ckpt`` is moved aside, ``new``
-    renamed to it, the old one removed. Each step is a rename, so a crash at any point leaves a whole
-    checkpoint (the old or the new) for :func:`_recover_checkpoint`, never a newer model beside an
-    older ``state.json``."""
-    import shutil
-
-    old = ckpt.with_name(ckpt.name + ".old")
-    shutil.rmtree(old, ignore_errors=True)
+def _write_checkpoint(model, state: dict, ckpt: Path) -> None:
+    """Write the checkpoint whole into ``checkpoint.new/`` (``state.json`` last), then put it in the
+    place of ``ckpt``: ``ckpt`` is moved aside, the new one renamed to it, the old one removed. Each
+    step is a rename, so a crash at any point leaves a whole checkpoint (the old or the new) for
+    :func:`_recover_checkpoint`, never a newer model beside an older ``state.json``."""
+    new, old = _beside(ckpt)
+    for leftover in (new, old):
+        shutil.rmtree(leftover, ignore_errors=True)
+    new.mkdir()
+    model.save(new / "model.zip")
+    model.save_replay_buffer(new / "replay_buffer.pkl")
+    _save_random_state(model, new)
+    _write_json(new / "state.json", state)
     if ckpt.exists():
         os.replace(ckpt, old)
     os.replace(new, ckpt)
     shutil.rmtree(old, ignore_errors=True)
 
 
-def _write_json(path: Path, data: dict) -> None:
+def write_text_atomic(path: Path, text: str) -> None:
+    """Write ``path`` through a temporary file renamed over it: a crash leaves the old text or the new."""
     tmp = path.with_suffix(".tmp")
-    tmp.write_text(json.dumps(data, indent=1))
+    tmp.write_text(text)
     os.replace(tmp, path)
+
+
+def _write_json(path: Path, data: dict) -> None:
+    write_text_atomic(path, json.dumps(data, indent=1))
 
 
 def _truncate_csv(path: Path, fields: list[str], last_episode: int) -> None:
@@ -288,7 +301,6 @@ def _train(cfg: RunConfig, out: str | Path, deadline: float | None = None) -> di
     th.set_num_threads(1)
     ckpt = folder / "checkpoint"
     _recover_checkpoint(ckpt)
-    ckpt.mkdir(exist_ok=True)
     state_file = ckpt / "state.json"
     state = json.loads(state_file.read_text()) if state_file.exists() else {"episodes": 0, "wall_time": 0.0, "resumes": 0}
     missing = [name for name in CHECKPOINT_FILES if not (ckpt / name).exists()]
@@ -383,17 +395,8 @@ def _train(cfg: RunConfig, out: str | Path, deadline: float | None = None) -> di
                 self.stopped = deadline is not None and time.time() >= deadline
 
         def checkpoint(self) -> None:
-            import shutil
-
             state["wall_time"] = time.perf_counter() - self.started
-            new = ckpt.with_name(ckpt.name + ".new")  # written whole, then swapped in
-            shutil.rmtree(new, ignore_errors=True)
-            new.mkdir()
-            self.model.save(new / "model.zip")
-            self.model.save_replay_buffer(new / "replay_buffer.pkl")
-            _save_random_state(self.model, new)
-            _write_json(new / "state.json", state)  # last: a checkpoint.new with it is complete
-            _swap_checkpoint(new, ckpt)
+            _write_checkpoint(self.model, state, ckpt)
             self.checkpointed_timesteps = self.num_timesteps
 
         def _evaluate(self, episode: int) -> None:
@@ -538,7 +541,7 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
             ticker = threading.Thread(target=tick, args=(stop, cfg.name), daemon=True)
             ticker.start()
             try:
-                collect(cfg, _run_unless_late(cfg, out, deadline))
+                collect(cfg, run_one(cfg, out, deadline))  # not late: checked above
             except RunLockedError as error:
                 skip(cfg, error)
             except Exception as error:  # noqa: BLE001  (one run's failure does not end the queue)
