@@ -59,7 +59,7 @@ from typing import Any
 import numpy as np
 
 from envs.trajectories import PAPER_FIXED_START
-from sb3_mpqdpg.experiments.spec import RunConfig, Spec
+from sb3_mpqdpg.experiments.spec import REPO_ROOT, RunConfig, Spec
 
 EPISODE_FIELDS = ["episode", "timesteps", "total_reward", "rms_error", "wall_time"]
 EVAL_FIELDS = ["episode", "timesteps", "eval_reward", "eval_rms_error"]
@@ -160,6 +160,16 @@ def write_text_atomic(path: Path, text: str) -> None:
 
 def _write_json(path: Path, data: dict) -> None:
     write_text_atomic(path, json.dumps(data, indent=1))
+
+
+def _recorded(cfg: RunConfig) -> dict:
+    """The run's config as ``config.json`` keeps it: a zoo config inside the repository by its
+    repository-relative path, so that every clone (and a run resumed in one) writes the same file."""
+    data = asdict(cfg)
+    conf = Path(cfg.conf)
+    if conf.is_relative_to(REPO_ROOT):
+        data["conf"] = conf.relative_to(REPO_ROOT).as_posix()
+    return data
 
 
 def _truncate_csv(path: Path, fields: list[str], last_episode: int) -> None:
@@ -314,7 +324,7 @@ def _train(cfg: RunConfig, out: str | Path, deadline: float | None = None) -> di
     for episode, path in find_snapshots(folder):  # taken after the checkpoint: to be taken again
         if episode > state["episodes"]:
             path.unlink()
-    _write_json(folder / "config.json", asdict(cfg))
+    _write_json(folder / "config.json", _recorded(cfg))
 
     algo = _algo_class(cfg.algo)
     resumed = state["episodes"] > 0
