@@ -65,8 +65,9 @@ def test_tiny_spec_runs_through_ray(tmp_path):
         assert [int(r["timesteps"]) for r in rows] == [50, 100, 150]
         assert [int(r["episode"]) for r in read_rows(folder / "eval.csv")] == [2, 3]
         assert (folder / "model.zip").exists() and list((folder / "tensorboard").rglob("events.out.tfevents.*"))
-        recorded = json.loads((folder / "config.json").read_text())  # the same in every clone
-        assert recorded["conf"] == {"ddpg": "zoo_configs/ddpg_paper.yml", "mpqdpg-n2": "zoo_configs/mpqdpg.yml"}[cfg.variant]
+        conf = {"ddpg": "zoo_configs/ddpg_paper.yml", "mpqdpg-n2": "zoo_configs/mpqdpg.yml"}[cfg.variant]
+        for recorded in (json.loads((folder / "config.json").read_text()), json.loads((folder / "done.json").read_text())["run"]):
+            assert recorded["conf"] == conf  # the same in every clone
     text = report(spec, out)
     assert "| ddpg | 2 | 3 |" in text and "| mpqdpg-n2 | 2 | 3 |" in text and "Missing" not in text
     assert (out / "figures" / "fig6_performance_RT1.png").exists()

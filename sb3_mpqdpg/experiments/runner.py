@@ -287,7 +287,7 @@ def run_one(cfg: RunConfig, out: str | Path, deadline: float | None = None) -> d
 
 
 def _summary(cfg: RunConfig, state: dict, timesteps: int, wall_time: float, **extra: Any) -> dict[str, Any]:
-    return {"run": asdict(cfg), "episodes": state["episodes"], "timesteps": timesteps, "wall_time": wall_time,
+    return {"run": _recorded(cfg), "episodes": state["episodes"], "timesteps": timesteps, "wall_time": wall_time,
             "resumes": state["resumes"], **extra}  # fmt: skip
 
 
