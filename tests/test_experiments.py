@@ -193,7 +193,7 @@ def test_partial_results_are_reported_as_missing(tmp_path):
     (folder / "episodes.csv").write_text("episode,timesteps,total_reward,rms_error,wall_time\n1,50,-10,1,0\n2,100,-9,1,1\n")
     table = markdown_table(spec, tmp_path / "out")
     assert "RT1/ddpg/seed_0: 2 of 6 episodes" in table and "RT1/ddpg/seed_1: 0 of 6 episodes" in table
-    assert "| ddpg | 1 | 2 | -9.0 | -9.5 |" in table  # no seed has finished: the partial one, as far as it goes
+    assert "| ddpg | 1 | 2 of 6 (unfinished) | -9.0 | -9.5 |" in table  # no seed has finished: the partial one, as far as it goes
 
 
 def test_no_ir_against_or_of_a_row_no_seed_has_finished(tmp_path):
@@ -206,7 +206,7 @@ def test_no_ir_against_or_of_a_row_no_seed_has_finished(tmp_path):
                                              + "".join(f"{i + 1},{50 * (i + 1)},{x},1,{i}\n" for i, x in enumerate(rewards)))  # fmt: skip
     (spec.runs()[1].folder(out) / "done.json").write_text("{}")
     table = markdown_table(spec, out)
-    assert "| ddpg | 1 | 2 | -60.0 | -75.0 | 15.0 | - |" in table and "| mpqdpg-n2 | 1 | 3 | -30.0 | -30.0 | 0.0 | - |" in table
+    assert "| ddpg | 1 | 2 of 3 (unfinished) | -60.0 | -75.0 | 15.0 | - |" in table and "| mpqdpg-n2 | 1 | 3 | -30.0 | -30.0 | 0.0 | - |" in table
     assert report(spec, tmp_path / "not-started", tmp_path / "figures").count("0 of 3 episodes") == 2
 
 

@@ -5,7 +5,7 @@ R_best = max R; R_av and STD-DEV_R are the mean and the (population) standard de
 the last two-thirds of the episodes (the paper's [500, 1500] of 1500: here episodes E/3 + 1 .. E);
 IR_n = 1 - R_av(n) / R_av(baseline). A row holds the seeds that have finished all the spec's
 episodes; a variant none of whose seeds has finished yet shows its partial seeds, cut to the episodes
-they all have (its "episodes" column then reads fewer than the spec's). Partial seeds left out of a
+they all have (its "episodes" column then reads "540 of 1000 (unfinished)", and it has no IR_n). Partial seeds left out of a
 row are listed under "Missing or unfinished" as such, so a seed still running never shortens the
 window of the finished ones. Where a row and the baseline's hold different seeds, IR_n is also given
 on the seeds they share, in brackets ("-3.36 (-1.20 on seed 0)").
@@ -297,7 +297,9 @@ def markdown_table(spec: Spec, out: Path) -> str:
                 ir_text += f" ({paired:.2f} on seed{'s' if len(common) > 1 else ''} {', '.join(map(str, sorted(common)))})"
             paper = PAPER_TABLE_I[trajectory].get(_paper_key(spec, variant))
             p = ["-"] * 4 if paper is None else [f"{v:.2f}" if v is not None else "-" for v in paper]
-            lines.append(f"| {variant} | {row.seeds} | {row.episodes} | {row.R_best:.1f} | {row.R_av:.1f} | {row.std:.1f} | "
+            of = int(spec.variants[variant].get("episodes", spec.episodes))
+            episodes = f"{row.episodes}" if row.complete else f"{row.episodes} of {of} (unfinished)"
+            lines.append(f"| {variant} | {row.seeds} | {episodes} | {row.R_best:.1f} | {row.R_av:.1f} | {row.std:.1f} | "
                          f"{ir_text} | {' | '.join(p)} |")  # fmt: skip
         lines.append("")
     if missing:
