@@ -89,6 +89,7 @@ class Row:
     per_seed: np.ndarray  # [seeds, episodes]
     seed_ids: tuple[int, ...] = ()  # the seeds of per_seed, in order
     complete: bool = True  # its seeds have all their episodes (else: no seed has, the row goes as far as they do)
+    target: int = 0  # the episodes its runs are to have (RunConfig.episodes); 0: as many as it has
 
     @property
     def window(self) -> np.ndarray:
@@ -111,7 +112,7 @@ class Row:
         keep = [i for i, k in enumerate(self.seed_ids) if k in seeds]
         per_seed = self.per_seed[keep]
         return Row(self.variant, self.trajectory, len(keep), self.episodes, per_seed.mean(axis=0), per_seed,
-                   tuple(self.seed_ids[i] for i in keep), self.complete)  # fmt: skip
+                   tuple(self.seed_ids[i] for i in keep), self.complete, self.target)  # fmt: skip
 
 
 def table_rows(spec: Spec, out: Path) -> tuple[dict[tuple[str, str], Row], list[str]]:
@@ -132,7 +133,8 @@ def table_rows(spec: Spec, out: Path) -> tuple[dict[tuple[str, str], Row], list[
             continue
         n = min(len(s) for s, _ in kept)
         per_seed = np.stack([s[:n] for s, _ in kept])
-        rows[key] = Row(key[1], key[0], len(kept), n, per_seed.mean(axis=0), per_seed, tuple(k for _, k in kept), any(complete))
+        rows[key] = Row(key[1], key[0], len(kept), n, per_seed.mean(axis=0), per_seed, tuple(k for _, k in kept), any(complete),
+                        cfgs[0].episodes)  # fmt: skip
     return rows, missing
 
 
@@ -297,8 +299,7 @@ def markdown_table(spec: Spec, out: Path) -> str:
                 ir_text += f" ({paired:.2f} on seed{'s' if len(common) > 1 else ''} {', '.join(map(str, sorted(common)))})"
             paper = PAPER_TABLE_I[trajectory].get(_paper_key(spec, variant))
             p = ["-"] * 4 if paper is None else [f"{v:.2f}" if v is not None else "-" for v in paper]
-            of = int(spec.variants[variant].get("episodes", spec.episodes))
-            episodes = f"{row.episodes}" if row.complete else f"{row.episodes} of {of} (unfinished)"
+            episodes = f"{row.episodes}" if row.complete else f"{row.episodes} of {row.target} (unfinished)"
             lines.append(f"| {variant} | {row.seeds} | {episodes} | {row.R_best:.1f} | {row.R_av:.1f} | {row.std:.1f} | "
                          f"{ir_text} | {' | '.join(p)} |")  # fmt: skip
         lines.append("")
