@@ -8,12 +8,12 @@ hyperparams:
 reward_scale: 1.0
 trajectory: RT1
 seed: 2
-episode: 760
-timesteps: 760000
-eval_reward: -14299.214901794243
+episode: 910
+timesteps: 910000
+eval_reward: -10968.927388815908
 eval_episodes: 3
 run_episodes_so_far: 1000
 fixed_start_replay:
-  total_reward: -14442.373
-  rms_error: 3.661
-  max_error: 10.912
+  total_reward: -14069.094
+  rms_error: 3.601
+  max_error: 11.972
