@@ -65,6 +65,7 @@ def test_tiny_spec_runs_through_ray(tmp_path):
         assert [int(r["timesteps"]) for r in rows] == [50, 100, 150]
         assert [int(r["episode"]) for r in read_rows(folder / "eval.csv")] == [2, 3]
         assert (folder / "model.zip").exists() and list((folder / "tensorboard").rglob("events.out.tfevents.*"))
+        assert (folder / "model.zip").read_bytes() == (folder / "checkpoint" / "model.zip").read_bytes()  # the final model
         conf = {"ddpg": "zoo_configs/ddpg_paper.yml", "mpqdpg-n2": "zoo_configs/mpqdpg.yml"}[cfg.variant]
         for recorded in (json.loads((folder / "config.json").read_text()), json.loads((folder / "done.json").read_text())["run"]):
             assert recorded["conf"] == conf  # the same in every clone

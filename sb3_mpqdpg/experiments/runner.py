@@ -431,7 +431,9 @@ def _train(cfg: RunConfig, out: str | Path, deadline: float | None = None) -> di
         return _summary(cfg, state, recorder.checkpointed_timesteps, state["wall_time"], stopped=True)
     if remaining > 0:
         recorder.checkpoint()  # the last episode's
-    model.save(folder / "model.zip")
+    # the final model is the last checkpoint's (written just above, or the one this run resumed from with
+    # nothing left to train): copied, not serialised a second time
+    shutil.copyfile(ckpt / "model.zip", folder / "model.zip")
     with open(folder / "episodes.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     summary = _summary(cfg, state, model.num_timesteps, float(rows[-1]["wall_time"]) if rows else 0.0)
