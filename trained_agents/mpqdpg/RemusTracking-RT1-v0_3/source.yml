@@ -7,13 +7,13 @@ hyperparams:
   n_critics: 4
 reward_scale: 1.0
 trajectory: RT1
-seed: 2
-episode: 920
-timesteps: 920000
-eval_reward: -20302.771902047007
+seed: 1
+episode: 950
+timesteps: 950000
+eval_reward: -5322.429440421382
 eval_episodes: 3
 run_episodes_so_far: 1000
 fixed_start_replay:
-  total_reward: -27217.623
-  rms_error: 5.162
-  max_error: 12.114
+  total_reward: -5718.263
+  rms_error: 2.342
+  max_error: 4.099
