@@ -84,7 +84,7 @@ def replay(args: argparse.Namespace, out: Path) -> dict[str, float]:
     import yaml
 
     from sb3_mpqdpg.evaluate import load_model
-    from sb3_mpqdpg.experiments.export import find_agents
+    from sb3_mpqdpg.experiments.export import AGENT_EXP_ID, find_agents
 
     env_id = f"RemusTracking-{args.trajectory}-v0"
     found = find_agents(args.agents, env_id, exp_id=args.exp_id, algo=args.algo)
@@ -97,11 +97,12 @@ def replay(args: argparse.Namespace, out: Path) -> dict[str, float]:
     args_file = path.parent / env_id / "args.yml"  # the run's env_kwargs, as the zoo's enjoy reads them
     env_kwargs = (yaml.safe_load(args_file.read_text()) or {}).get("env_kwargs") if args_file.exists() else None
     model = load_model(f"{algo}:{path}")
-    print(f"replaying {path}" + (f": {source['variant']} of spec {source['spec']!r}, seed {source['seed']}, "
+    who = "published agent" if args.exp_id == AGENT_EXP_ID else f"agent kept beside the published one, experiment id {args.exp_id}"
+    print(f"replaying {path} ({who})" + (f": {source['variant']} of spec {source['spec']!r}, seed {source['seed']}, "
                                   f"after {source['episode']} training episodes" if source else ""))  # fmt: skip
     record = evaluate_and_plot(model, env_id, args.trajectory, args.seed, source.get("variant", algo),
                                out / f"replay_{args.trajectory}.png",
-                               f"{env_id}: published agent ({path.parents[1].name}), deterministic policy, fixed start",
+                               f"{env_id}: {who} ({path.parents[1].name}), deterministic policy, fixed start",
                                env_kwargs)  # fmt: skip
     return record.summary()
 

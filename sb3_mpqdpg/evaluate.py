@@ -10,8 +10,8 @@ a fixed state with ``--start paper`` (eta = [16, -1, pi/3], phi = [1, 0.1, 0]) o
 ``--start x,y,psi,u,v,r``. ``--ts`` changes the control period (the episode stays 100 s long).
 
 Prints, per controller: total reward (mean, std, best), RMS and max tracking error, control effort
-(mean |thrust|, mean |rudder|) and the time spent in saturation; writes ``OUT/summary.csv``
-(one row per episode) and ``OUT/<env>.png``, the paper-style figure of every controller's first
+(mean |thrust|, mean |rudder|) and the time spent in saturation; writes that table to ``OUT/table.txt``,
+``OUT/summary.csv`` (one row per episode) and ``OUT/<env>.png``, the paper-style figure of every controller's first
 episode in one set of panels (as Figs. 9-12).
 """
 
@@ -112,9 +112,8 @@ def evaluate(specs: list[str], env_id: str, episodes: int, seed: int, start: dic
     rows = []
     header = (f"{'controller':14s} {'reward mean':>12s} {'std':>9s} {'best':>10s} {'RMS e (m)':>10s} {'max e (m)':>10s} "
               f"{'|thrust| N':>10s} {'|rudder| deg':>12s} {'sat. thrust':>11s} {'sat. rudder':>11s}")  # fmt: skip
-    print(f"# {env_id}, {episodes} episode(s), seed {seed}, start {'random' if start is None else start}"
-          + ("" if ts is None else f", Ts {ts} s"))  # fmt: skip
-    print(header)
+    table = [f"# {env_id}, {episodes} episode(s), seed {seed}, start {'random' if start is None else start}"
+             + ("" if ts is None else f", Ts {ts} s"), header]  # fmt: skip
     for name, records in results.items():
         metrics = [episode_metrics(r.tracking_error, r.tau, low, high) for r in records]
         totals = np.array([r.total_reward for r in records])
@@ -122,13 +121,15 @@ def evaluate(specs: list[str], env_id: str, episodes: int, seed: int, start: dic
             rows.append({"controller": name, "episode": i, "seed": seed + i, "total_reward": r.total_reward, **m,
                          "diverged": r.diverged})  # fmt: skip
         mean = {k: float(np.mean([m[k] for m in metrics])) for k in metrics[0]}
-        print(f"{name:14s} {totals.mean():12.1f} {totals.std():9.1f} {totals.max():10.1f} {mean['rms_error']:10.3f} "
+        table.append(f"{name:14s} {totals.mean():12.1f} {totals.std():9.1f} {totals.max():10.1f} {mean['rms_error']:10.3f} "
               f"{max(m['max_error'] for m in metrics):10.2f} {mean['mean_abs_thrust']:10.2f} "
               f"{math.degrees(mean['mean_abs_rudder']):12.2f} {100 * mean['thrust_saturation_fraction']:10.1f}% "
               f"{100 * mean['rudder_saturation_fraction']:10.1f}%")  # fmt: skip
+    print("\n".join(table))
     if out is not None:
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)
+        (out / "table.txt").write_text("\n".join(table) + "\n")
         with open(out / "summary.csv", "w", newline="") as f:
             writer = csv.DictWriter(f, fieldnames=list(rows[0]))
             writer.writeheader()
@@ -137,7 +138,7 @@ def evaluate(specs: list[str], env_id: str, episodes: int, seed: int, start: dic
             figure = plot_episodes({name: recs[0] for name, recs in results.items()}, out / f"{env_id}.png",
                                    title=f"{env_id}: first episode (seed {seed})")  # fmt: skip
             print(f"figure: {figure}")
-        print(f"per-episode results: {out / 'summary.csv'}")
+        print(f"per-episode results: {out / 'summary.csv'}; table: {out / 'table.txt'}")
     return results
 
 

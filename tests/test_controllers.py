@@ -83,11 +83,17 @@ def test_predict_follows_sb3_shapes_and_resets_per_episode(rt1):
     np.testing.assert_array_equal(controller.heading_net.weights, fresh.heading_net.weights)
 
 
-def test_common_evaluation_path(tmp_path):
+def test_common_evaluation_path(tmp_path, capsys):
     results = evaluate(["los-pid", "rbf-nn"], "RemusTracking-RT2-v0", episodes=2, seed=3, out=tmp_path)
     assert set(results) == {"los-pid", "rbf-nn"}
     lines = (tmp_path / "summary.csv").read_text().splitlines()
     assert len(lines) == 1 + 4 and lines[0].startswith("controller,episode,seed,total_reward,rms_error")
+    # the printed table is saved as it was printed, one row per controller with its mean total reward
+    table = (tmp_path / "table.txt").read_text()
+    assert table in capsys.readouterr().out and len(table.splitlines()) == 2 + 2
+    for name, records in results.items():
+        row = next(line for line in table.splitlines() if line.startswith(name))
+        assert float(row.split()[1]) == pytest.approx(np.mean([r.total_reward for r in records]), abs=0.05)
     assert (tmp_path / "RemusTracking-RT2-v0.png").stat().st_size > 10_000
     # the same starts for every controller
     np.testing.assert_array_equal(results["los-pid"][1].state[0], results["rbf-nn"][1].state[0])

@@ -533,11 +533,11 @@ def test_the_best_agent_exports_loads_and_replays(tmp_path, capsys):
     assert find_agents(agents, "RemusTracking-RT1-v0", algo="mpqdpg") == [path]
     capsys.readouterr()
     demo.main(["--replay", "--agents", str(agents), "--out", str(tmp_path / "demo")])
-    assert f"replaying {path}" in capsys.readouterr().out
+    assert f"replaying {path} (published agent)" in capsys.readouterr().out
     demo.main(["--replay", "--algo", "ddpg_paper", "--agents", str(agents), "--out", str(tmp_path / "demo")])
     assert f"replaying {baseline}" in capsys.readouterr().out
     demo.main(["--replay", "--exp-id", "2", "--agents", str(agents), "--out", str(tmp_path / "demo")])
-    assert f"replaying {kept}" in capsys.readouterr().out  # the agent kept beside, on request
+    assert f"replaying {kept} (agent kept beside the published one, experiment id 2)" in capsys.readouterr().out  # on request
     with pytest.raises(SystemExit, match="no published ddpg_paper agent .* experiment id 2"):
         demo.main(["--replay", "--algo", "ddpg_paper", "--exp-id", "2", "--agents", str(agents), "--out", str(tmp_path / "demo")])
 
