@@ -125,11 +125,12 @@ def evaluate(specs: list[str], env_id: str, episodes: int, seed: int, start: dic
               f"{max(m['max_error'] for m in metrics):10.2f} {mean['mean_abs_thrust']:10.2f} "
               f"{math.degrees(mean['mean_abs_rudder']):12.2f} {100 * mean['thrust_saturation_fraction']:10.1f}% "
               f"{100 * mean['rudder_saturation_fraction']:10.1f}%")  # fmt: skip
-    print("\n".join(table))
+    text = "\n".join(table) + "\n"
+    print(text, end="")
     if out is not None:
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)
-        (out / "table.txt").write_text("\n".join(table) + "\n")
+        (out / "table.txt").write_text(text)
         with open(out / "summary.csv", "w", newline="") as f:
             writer = csv.DictWriter(f, fieldnames=list(rows[0]))
             writer.writeheader()
