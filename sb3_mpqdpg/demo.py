@@ -88,8 +88,9 @@ def replay(args: argparse.Namespace, out: Path) -> dict[str, float]:
 
     env_id = f"RemusTracking-{args.trajectory}-v0"
     found = find_agents(args.agents, env_id, exp_id=args.exp_id, algo=args.algo)
+    kind = "published" if args.exp_id == AGENT_EXP_ID else "kept"
     if not found:
-        raise SystemExit(f"no published {args.algo} agent for {env_id} with experiment id {args.exp_id} under {args.agents} "
+        raise SystemExit(f"no {kind} {args.algo} agent for {env_id} with experiment id {args.exp_id} under {args.agents} "
                          "(write one with `python -m sb3_mpqdpg.experiments export`)")  # fmt: skip
     path = found[0]
     source = yaml.safe_load((path.parent / "source.yml").read_text()) if (path.parent / "source.yml").exists() else {}
@@ -97,7 +98,7 @@ def replay(args: argparse.Namespace, out: Path) -> dict[str, float]:
     args_file = path.parent / env_id / "args.yml"  # the run's env_kwargs, as the zoo's enjoy reads them
     env_kwargs = (yaml.safe_load(args_file.read_text()) or {}).get("env_kwargs") if args_file.exists() else None
     model = load_model(f"{algo}:{path}")
-    who = "published agent" if args.exp_id == AGENT_EXP_ID else f"agent kept beside the published one, experiment id {args.exp_id}"
+    who = "published agent" if kind == "published" else f"agent kept beside the published one, experiment id {args.exp_id}"
     print(f"replaying {path} ({who})" + (f": {source['variant']} of spec {source['spec']!r}, seed {source['seed']}, "
                                   f"after {source['episode']} training episodes" if source else ""))  # fmt: skip
     record = evaluate_and_plot(model, env_id, args.trajectory, args.seed, source.get("variant", algo),

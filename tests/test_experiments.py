@@ -538,7 +538,7 @@ def test_the_best_agent_exports_loads_and_replays(tmp_path, capsys):
     assert f"replaying {baseline}" in capsys.readouterr().out
     demo.main(["--replay", "--exp-id", "2", "--agents", str(agents), "--out", str(tmp_path / "demo")])
     assert f"replaying {kept} (agent kept beside the published one, experiment id 2)" in capsys.readouterr().out  # on request
-    with pytest.raises(SystemExit, match="no published ddpg_paper agent .* experiment id 2"):
+    with pytest.raises(SystemExit, match="no kept ddpg_paper agent .* experiment id 2"):
         demo.main(["--replay", "--algo", "ddpg_paper", "--exp-id", "2", "--agents", str(agents), "--out", str(tmp_path / "demo")])
 
 
