@@ -8,12 +8,12 @@ hyperparams:
 reward_scale: 1.0
 trajectory: RT2
 seed: 2
-episode: 950
-timesteps: 950000
-eval_reward: -52534.304366405704
+episode: 1000
+timesteps: 1000000
+eval_reward: -28554.636122662912
 eval_episodes: 3
 run_episodes_so_far: 1000
 fixed_start_replay:
-  total_reward: -49646.73
-  rms_error: 6.986
-  max_error: 16.564
+  total_reward: -28125.667
+  rms_error: 5.183
+  max_error: 10.666
