@@ -16,8 +16,8 @@ episode from the paper's fixed start (eta = [16, -1, pi/3], phi = [1, 0.1, 0] on
 the paper's start region on RT2), prints its total reward and RMS tracking error and writes
 ``OUT/demo_<trajectory>.png``: path against reference, tracking error, thrust and rudder over time.
 
-The default budget (150 000 steps, 150 episodes) takes about 15 minutes on one CPU core (about
-190 steps/s); the paper trains for 1 500 000 steps (``--timesteps 1500000``). A run is checkpointed every
+The default budget (150 000 steps, 150 episodes) takes 15-20 minutes on one CPU core (130-190
+steps/s, measured on two machines); the paper trains for 1 500 000 steps (``--timesteps 1500000``). A run is checkpointed every
 ``--checkpoint-freq`` steps and a second run with ``--resume`` continues from the last checkpoint.
 """
 
