@@ -436,7 +436,31 @@ def test_bad_specs(tmp_path, text, message):
         load_spec(path)
 
 
+def test_a_spec_that_extends_another_runs_its_runs_further_and_the_first_report_keeps_its_episodes(tmp_path):
+    out = tmp_path / "out"
+    first = load_spec(write_spec(tmp_path, name="base", episodes=3, seeds="[0]", extra_variant=False, checkpoint_every=3))
+    run_spec(first, out, executor="serial")
+    before = markdown_table(first, out)
+    (tmp_path / "longer.yml").write_text("extends: base.yml\nepisodes: 6\n")
+    longer = load_spec(tmp_path / "longer.yml")
+    assert longer.name == "base" and longer.variants == first.variants and longer.env_kwargs == first.env_kwargs
+    assert [c.name for c in longer.runs()] == [c.name for c in first.runs()] and longer.runs()[0].episodes == 6
+    (result,) = run_spec(longer, out, executor="serial")  # the same folder, from the final checkpoint at 3
+    assert result["episodes"] == 6 and result["resumes"] == 1
+    assert len(read_rows(first.runs()[0].folder(out) / "episodes.csv")) == 6
+    assert markdown_table(first, out) == before  # the first spec's table still reads episodes 1-3
+    assert markdown_table(longer, out) != before
+    (tmp_path / "loop.yml").write_text("extends: loop.yml\n")
+    with pytest.raises(ValueError, match="extends it back"):
+        load_spec(tmp_path / "loop.yml")
+    (tmp_path / "orphan.yml").write_text("extends: gone.yml\n")
+    with pytest.raises(ValueError, match="does not exist"):
+        load_spec(tmp_path / "orphan.yml")
+
+
 def test_published_specs_load():
+    publish, carried = load_spec(REPO / "experiments" / "publish.yml"), load_spec(REPO / "experiments" / "publish_1500.yml")
+    assert carried.name == publish.name and carried.variants == publish.variants and carried.episodes == 1500
     for name in ("paper.yml", "publish.yml", "pilot.yml", "learns_better.yml"):
         spec = load_spec(REPO / "experiments" / name)
         assert spec.runs()

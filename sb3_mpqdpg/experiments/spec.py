@@ -25,6 +25,12 @@ episodes), ``env_kwargs`` (merged over the spec's) and ``reward_scale``: the rew
 learns from are multiplied by it, while every reported total reward stays in the paper's units (the
 scaling wraps the env outside SB3's ``Monitor``).
 
+A spec may instead name another with ``extends: publish.yml`` (a path from its own folder) and give
+only what differs: its keys replace the other's, whole (``variants`` included). With the same
+``name`` (inherited unless given) it runs into the same folders, so ``extends`` plus a larger
+``episodes`` carries every run of a finished spec further while the first spec's report still reads
+its own episodes (``experiments/publish_1500.yml``: ``publish.yml`` to the paper's 1500 episodes).
+
 Hyper-parameters come from the zoo config named by ``conf`` (relative paths are taken from the
 repository root, then from the spec's folder); ``hyperparams`` holds only what makes the variant
 (n, the critic selection rule), nothing copied.
@@ -115,11 +121,26 @@ def _is_count(value: Any, minimum: int) -> bool:
     return isinstance(value, int) and not isinstance(value, bool) and value >= minimum
 
 
+def _read(path: Path, chain: list[Path]) -> dict[str, Any]:
+    """The spec file's keys, over those of the spec it ``extends`` (and so on down the chain)."""
+    raw = yaml.safe_load(path.read_text()) or {}
+    if not isinstance(raw, dict):
+        raise ValueError(f"spec {path}: not a mapping of keys")
+    if "extends" not in raw:
+        return raw
+    base = path.parent / str(raw.pop("extends"))
+    if not base.exists():
+        raise ValueError(f"spec {path}: extends {base}, which does not exist")
+    if base.resolve() in chain + [path.resolve()]:
+        raise ValueError(f"spec {path}: extends {base}, which extends it back")
+    return {**_read(base, chain + [path.resolve()]), **raw}
+
+
 def load_spec(path: str | Path) -> Spec:
     path = Path(path)
     if not path.exists():
         raise ValueError(f"no spec file {path}")
-    raw = yaml.safe_load(path.read_text()) or {}
+    raw = _read(path, [])
     required = {"name", "episodes", "seeds", "trajectories", "variants"}
     missing = required - set(raw)
     if missing:
