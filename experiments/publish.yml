@@ -1,8 +1,8 @@
 # The runs docs/results.md publishes (issue 6): 3 seeds x {DDPG, MPQ-DPG n = 2, n = 4} x {RT1, RT2},
 # plus the EABE ablation for n = 2 on RT1. `episodes` comes from experiments/pilot.yml (RT1, seed 0):
 # DDPG's curve read flat from about episode 300, MPQ-DPG n = 2's from about 800 (the report's
-# flattening table at 1000 episodes; docs/results.md). Runs whose curve has not flattened by then can
-# be extended by raising `episodes` (finished runs keep their final checkpoint).
+# flattening table at 1000 episodes; docs/results.md). Runs whose curve has not flattened by then go
+# on to 1500 episodes under experiments/publish_1500.yml (finished runs keep their final checkpoint).
 # n = 3, 5, 6 (the issue: "as compute allows"): one seed each, after the 21 runs above.
 name: publish
 episodes: 1000
