@@ -14,7 +14,7 @@ import pytest
 import yaml
 
 from sb3_mpqdpg.experiments import load_spec, markdown_table, report, run_spec, table_rows
-from sb3_mpqdpg.experiments.report import PAPER_TABLE_I, runs_table, seeds_table
+from sb3_mpqdpg.experiments.report import PAPER_TABLE_I, best_eval_within, runs_table, seeds_table
 from sb3_mpqdpg.experiments.runner import episodes_written
 
 REPO = Path(__file__).resolve().parents[1]
@@ -440,7 +440,9 @@ def test_a_spec_that_extends_another_runs_its_runs_further_and_the_first_report_
     out = tmp_path / "out"
     first = load_spec(write_spec(tmp_path, name="base", episodes=3, seeds="[0]", extra_variant=False, checkpoint_every=3))
     run_spec(first, out, executor="serial")
-    before = markdown_table(first, out)
+    before, seeds_before, (cfg,) = markdown_table(first, out), seeds_table(first, out), first.runs()
+    best_before = best_eval_within(cfg, out)
+    run_line = next(line for line in runs_table(first, out).splitlines() if line.startswith(f"| {cfg.name} |"))
     (tmp_path / "longer.yml").write_text("extends: base.yml\nepisodes: 6\n")
     longer = load_spec(tmp_path / "longer.yml")
     assert longer.name == "base" and longer.variants == first.variants and longer.env_kwargs == first.env_kwargs
@@ -450,6 +452,15 @@ def test_a_spec_that_extends_another_runs_its_runs_further_and_the_first_report_
     assert len(read_rows(first.runs()[0].folder(out) / "episodes.csv")) == 6
     assert markdown_table(first, out) == before  # the first spec's table still reads episodes 1-3
     assert markdown_table(longer, out) != before
+    folder = cfg.folder(out)
+    with np.load(folder / "best_eval.npz") as data:  # as if the extension had evaluated better than ever, at 6
+        np.savez(folder / "best_eval.npz", **{**dict(data), "eval_reward": 0.0, "episode": 6})
+    assert best_before is not None and best_eval_within(cfg, out) == best_before  # evaluations 4 and 6 not counted
+    assert seeds_table(first, out) == seeds_before  # best evaluations of episodes 1-3, from eval.csv
+    now = next(line for line in runs_table(first, out).splitlines() if line.startswith(f"| {cfg.name} |"))
+    assert now.split(" | ")[:5] == run_line.split(" | ")[:5]  # 3 episodes, finished, the wall time at 3
+    assert "| 6 | yes |" in runs_table(longer, out)
+    report(first, out, tmp_path / "figures")  # Fig. 8: the path of the best evaluation within 3 is not kept
     (tmp_path / "loop.yml").write_text("extends: loop.yml\n")
     with pytest.raises(ValueError, match="extends it back"):
         load_spec(tmp_path / "loop.yml")

@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sb3_mpqdpg.experiments.runner import best_evaluated, is_finished, read_best_eval
+from sb3_mpqdpg.experiments.runner import is_finished, read_best_eval
 from sb3_mpqdpg.experiments.spec import RunConfig, Spec
 
 #: Table I of the paper: (R_best, R_av, STD-DEV_R, IR_n) per trajectory and algorithm.
@@ -228,19 +228,32 @@ def seeds_table(spec: Spec, out: Path) -> str:
             one = row.on_seeds({seed})  # the row's window and statistics, on this seed alone
             down = came_down_at(one.R)
             lines.append(f"| {trajectory} | {variant} | {seed} | {one.R_av:.1f} | {one.R_best:.1f} | "
-                         f"{_best_eval_text(cfgs[(trajectory, variant, seed)].folder(out))} | {'never' if down is None else down} |")  # fmt: skip
+                         f"{_best_eval_text(cfgs[(trajectory, variant, seed)], out)} | {'never' if down is None else down} |")  # fmt: skip
     return "\n".join(lines) + "\n"
 
 
-def _best_eval_text(folder: Path) -> str:
-    """A run's best deterministic evaluation as ``"reward (episode)"``, ``"-"`` before its first."""
-    best = read_best_eval(folder)
-    return "-" if best is None else f"{float(best['eval_reward']):.1f} ({int(best['episode'])})"
+def best_eval_within(cfg: RunConfig, out: Path) -> tuple[float, int] | None:
+    """A run's best deterministic evaluation over the spec's episodes (``cfg.episodes``: a run carried
+    further by a longer spec, ``publish_1500.yml``, is read to its first spec's end in that spec's report),
+    as ``(reward, episode)`` from ``eval.csv`` (the first of equals); None before its first evaluation."""
+    episodes, rewards = read_eval(cfg.folder(out))
+    keep = episodes <= cfg.episodes
+    if not keep.any():
+        return None
+    i = int(np.argmax(rewards[keep]))
+    return float(rewards[keep][i]), int(episodes[keep][i])
+
+
+def _best_eval_text(cfg: RunConfig, out: Path) -> str:
+    """:func:`best_eval_within` as ``"reward (episode)"``, ``"-"`` before the first evaluation."""
+    best = best_eval_within(cfg, out)
+    return "-" if best is None else f"{best[0]:.1f} ({best[1]})"
 
 
 def runs_table(spec: Spec, out: Path) -> str:
     """Per run that has written episodes: how far it is, its wall time (summed over resumes, from
-    ``episodes.csv``), seconds per episode, resumes, and its best deterministic evaluation."""
+    ``episodes.csv``), seconds per episode, resumes, and its best deterministic evaluation; a run carried
+    past the spec's episodes by a longer spec is read to the spec's end (finished there)."""
     lines = ["Runs (wall time summed over resumes; s/episode includes the evaluations):", "",
              "| run | episodes | finished | wall time (s) | s / episode | resumes | best evaluation (episode) |",
              "|---|---|---|---|---|---|---|"]  # fmt: skip
@@ -251,13 +264,14 @@ def runs_table(spec: Spec, out: Path) -> str:
             continue
         with open(path, newline="") as f:
             rows = list(csv.DictReader(f))
+        rows = rows[: cfg.episodes]
         if not rows:
             continue
         wall = float(rows[-1]["wall_time"])
         state_file = folder / "checkpoint" / "state.json"
         resumes = json.loads(state_file.read_text()).get("resumes", 0) if state_file.exists() else 0
-        finished = "yes" if is_finished(cfg, out) else "no"
-        lines.append(f"| {cfg.name} | {len(rows)} | {finished} | {wall:.0f} | {wall / len(rows):.2f} | {resumes} | {_best_eval_text(folder)} |")
+        finished = "yes" if len(rows) == cfg.episodes or is_finished(cfg, out) else "no"
+        lines.append(f"| {cfg.name} | {len(rows)} | {finished} | {wall:.0f} | {wall / len(rows):.2f} | {resumes} | {_best_eval_text(cfg, out)} |")
     return "\n".join(lines) + "\n"
 
 
@@ -380,20 +394,25 @@ def figures(spec: Spec, out: Path, folder: Path) -> list[Path]:
         drew_reference = False
         for i, variant in enumerate(mine):
             cfgs = [c for c in spec.runs() if c.trajectory == trajectory and c.variant == variant]
-            found = best_evaluated(cfgs, out)
+            found = [(cfg, best) for cfg in cfgs if (best := best_eval_within(cfg, out)) is not None]
+            found = max(found, key=lambda item: item[1][0], default=None)  # the variant's best run (first of equals)
             label = variant  # on the variant's first seed with evaluations (seed 0 may not have run yet)
             for cfg in cfgs:
                 episodes, rewards = read_eval(cfg.folder(out))
+                episodes, rewards = episodes[episodes <= cfg.episodes], rewards[episodes <= cfg.episodes]
                 if len(episodes):
                     ax_e.plot(episodes, _cost(rewards), color=f"C{i}", lw=0.8, alpha=0.8, marker="." if len(episodes) == 1 else None, label=label)
                     label = None
             if found is not None:
-                _, best = found
-                if not drew_reference:
-                    ax8.plot(best["reference"][:, 0], best["reference"][:, 1], "k--", lw=1.2, label="reference")
-                    drew_reference = True
-                ax8.plot(best["state"][:, 0], best["state"][:, 1], color=f"C{i}", lw=1.2,
-                         label=f"{variant} (eval reward {float(best['eval_reward']):.0f}, episode {int(best['episode'])})")  # fmt: skip
+                (cfg, (reward, episode)), path = found, read_best_eval(found[0].folder(out))
+                text = f"{variant} (eval reward {reward:.0f}, episode {episode})"
+                if path is None or int(path["episode"]) != episode:  # best_eval.npz keeps the run's best path only
+                    ax8.plot([], [], color=f"C{i}", lw=1.2, ls=":", label=f"{text}: path not kept (the run went on past {cfg.episodes})")
+                else:
+                    if not drew_reference:
+                        ax8.plot(path["reference"][:, 0], path["reference"][:, 1], "k--", lw=1.2, label="reference")
+                        drew_reference = True
+                    ax8.plot(path["state"][:, 0], path["state"][:, 1], color=f"C{i}", lw=1.2, label=text)
         ax8.set(xlabel="x (m)", ylabel="y (m)", title=f"{trajectory}: best deterministic evaluation of each variant")
         ax8.set_aspect("equal", adjustable="datalim")
         _finish(fig8, ax8, folder / f"fig8_best_trajectories_{trajectory}.png", written, legend_size=7)
