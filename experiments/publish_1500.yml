@@ -3,6 +3,6 @@
 # run folders: each run goes on from its final checkpoint at 1000 (in git), and publish.yml's report
 # still reads episodes 1-1000. Report: `make results` (docs/results/publish_1500_report.md).
 # Rows still improving at 1000 by publish.yml's flattening table come first (docs/results.md):
-#   RT1 ddpg (evaluations), RT1 mpqdpg-n2-random, RT1 mpqdpg-n4, RT2 mpqdpg-n4, RT1 mpqdpg-n3, -n5, -n6.
+#   RT1 ddpg (evaluations), RT1 mpqdpg-n2-random, RT1 mpqdpg-n4, RT2 mpqdpg-n4, RT1 mpqdpg-n3, -n5, -n6, RT2 mpqdpg-n6.
 extends: publish.yml
 episodes: 1500
