@@ -79,6 +79,14 @@ def read_eval(folder: Path) -> tuple[np.ndarray, np.ndarray]:
     return np.array([int(r["episode"]) for r in rows]), np.array([float(r["eval_reward"]) for r in rows])
 
 
+def read_run_eval(cfg: RunConfig, out: Path) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`read_eval` of a run, cut to its spec's episodes (``cfg.episodes``): a run carried further by a
+    longer spec (``publish_1500.yml``) is read to the shorter spec's end in that spec's report."""
+    episodes, rewards = read_eval(cfg.folder(out))
+    keep = episodes <= cfg.episodes
+    return episodes[keep], rewards[keep]
+
+
 @dataclass
 class Row:
     variant: str
@@ -142,9 +150,7 @@ def eval_curve(spec: Spec, out: Path, row: Row) -> tuple[np.ndarray, np.ndarray]
     """Evaluation episodes all the seeds of ``row`` (:func:`table_rows`) have reached, and the
     seed-averaged evaluation reward there."""
     cfgs = [c for c in spec.runs() if c.trajectory == row.trajectory and c.variant == row.variant and c.seed in row.seed_ids]
-    curves = [read_eval(c.folder(out)) for c in cfgs]
-    curves = [(e[e <= c.episodes], r[e <= c.episodes]) for (e, r), c in zip(curves, cfgs)]
-    curves = [c for c in curves if len(c[0])]
+    curves = [c for c in (read_run_eval(cfg, out) for cfg in cfgs) if len(c[0])]
     if not curves:
         return np.zeros(0), np.zeros(0)
     n = min(len(c[0]) for c in curves)
@@ -232,16 +238,18 @@ def seeds_table(spec: Spec, out: Path) -> str:
     return "\n".join(lines) + "\n"
 
 
-def best_eval_within(cfg: RunConfig, out: Path) -> tuple[float, int] | None:
-    """A run's best deterministic evaluation over the spec's episodes (``cfg.episodes``: a run carried
-    further by a longer spec, ``publish_1500.yml``, is read to its first spec's end in that spec's report),
-    as ``(reward, episode)`` from ``eval.csv`` (the first of equals); None before its first evaluation."""
-    episodes, rewards = read_eval(cfg.folder(out))
-    keep = episodes <= cfg.episodes
-    if not keep.any():
+def _best(episodes: np.ndarray, rewards: np.ndarray) -> tuple[float, int] | None:
+    """The best evaluation as ``(reward, episode)`` (the first of equals); None where there is none."""
+    if not len(episodes):
         return None
-    i = int(np.argmax(rewards[keep]))
-    return float(rewards[keep][i]), int(episodes[keep][i])
+    i = int(np.argmax(rewards))
+    return float(rewards[i]), int(episodes[i])
+
+
+def best_eval_within(cfg: RunConfig, out: Path) -> tuple[float, int] | None:
+    """A run's best deterministic evaluation over its spec's episodes (:func:`read_run_eval`), as
+    ``(reward, episode)``; None before its first evaluation."""
+    return _best(*read_run_eval(cfg, out))
 
 
 def _best_eval_text(cfg: RunConfig, out: Path) -> str:
@@ -394,20 +402,20 @@ def figures(spec: Spec, out: Path, folder: Path) -> list[Path]:
         drew_reference = False
         for i, variant in enumerate(mine):
             cfgs = [c for c in spec.runs() if c.trajectory == trajectory and c.variant == variant]
-            found = [(cfg, best) for cfg in cfgs if (best := best_eval_within(cfg, out)) is not None]
-            found = max(found, key=lambda item: item[1][0], default=None)  # the variant's best run (first of equals)
+            evals = [(cfg, read_run_eval(cfg, out)) for cfg in cfgs]
             label = variant  # on the variant's first seed with evaluations (seed 0 may not have run yet)
-            for cfg in cfgs:
-                episodes, rewards = read_eval(cfg.folder(out))
-                episodes, rewards = episodes[episodes <= cfg.episodes], rewards[episodes <= cfg.episodes]
+            for _, (episodes, rewards) in evals:
                 if len(episodes):
                     ax_e.plot(episodes, _cost(rewards), color=f"C{i}", lw=0.8, alpha=0.8, marker="." if len(episodes) == 1 else None, label=label)
                     label = None
+            found = [(cfg, best) for cfg, curve in evals if (best := _best(*curve)) is not None]
+            found = max(found, key=lambda item: item[1][0], default=None)  # the variant's best run (first of equals)
             if found is not None:
-                (cfg, (reward, episode)), path = found, read_best_eval(found[0].folder(out))
+                best_cfg, (reward, episode) = found
+                path = read_best_eval(best_cfg.folder(out))
                 text = f"{variant} (eval reward {reward:.0f}, episode {episode})"
                 if path is None or int(path["episode"]) != episode:  # best_eval.npz keeps the run's best path only
-                    ax8.plot([], [], color=f"C{i}", lw=1.2, ls=":", label=f"{text}: path not kept (the run went on past {cfg.episodes})")
+                    ax8.plot([], [], color=f"C{i}", lw=1.2, ls=":", label=f"{text}: path not kept (the run went on past {best_cfg.episodes})")
                 else:
                     if not drew_reference:
                         ax8.plot(path["reference"][:, 0], path["reference"][:, 1], "k--", lw=1.2, label="reference")
