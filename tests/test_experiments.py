@@ -458,7 +458,7 @@ def test_a_spec_that_extends_another_runs_its_runs_further_and_the_first_report_
     assert best_before is not None and best_eval_within(cfg, out) == best_before  # evaluations 4 and 6 not counted
     assert seeds_table(first, out) == seeds_before  # best evaluations of episodes 1-3, from eval.csv
     now = next(line for line in runs_table(first, out).splitlines() if line.startswith(f"| {cfg.name} |"))
-    assert now.split(" | ")[:5] == run_line.split(" | ")[:5]  # 3 episodes, finished, the wall time at 3
+    assert now == run_line  # 3 episodes, finished, the wall time at 3, no resume within 3, the best evaluation
     assert "| 6 | yes |" in runs_table(longer, out)
     report(first, out, tmp_path / "figures")  # Fig. 8: the path of the best evaluation within 3 is not kept
     (tmp_path / "loop.yml").write_text("extends: loop.yml\n")

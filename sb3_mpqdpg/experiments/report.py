@@ -258,10 +258,21 @@ def _best_eval_text(cfg: RunConfig, out: Path) -> str:
     return "-" if best is None else f"{best[0]:.1f} ({best[1]})"
 
 
+def resumes_within(cfg: RunConfig, out: Path) -> int:
+    """How often a run resumed before its spec's end (``checkpoint/state.json``): a resume at or after
+    ``cfg.episodes`` (a longer spec carrying the run on) is not this spec's. A checkpoint written before
+    ``resumed_at`` was recorded (2026-12-17) counts every earlier resume as within."""
+    state_file = cfg.folder(out) / "checkpoint" / "state.json"
+    if not state_file.exists():
+        return 0
+    state = json.loads(state_file.read_text())
+    return state.get("resumes", 0) - sum(1 for episode in state.get("resumed_at", []) if episode >= cfg.episodes)
+
+
 def runs_table(spec: Spec, out: Path) -> str:
     """Per run that has written episodes: how far it is, its wall time (summed over resumes, from
-    ``episodes.csv``), seconds per episode, resumes, and its best deterministic evaluation; a run carried
-    past the spec's episodes by a longer spec is read to the spec's end (finished there)."""
+    ``episodes.csv``), seconds per episode, resumes (:func:`resumes_within`), and its best deterministic
+    evaluation; a run carried past the spec's episodes by a longer spec is read to the spec's end (finished there)."""
     lines = ["Runs (wall time summed over resumes; s/episode includes the evaluations):", "",
              "| run | episodes | finished | wall time (s) | s / episode | resumes | best evaluation (episode) |",
              "|---|---|---|---|---|---|---|"]  # fmt: skip
@@ -276,8 +287,7 @@ def runs_table(spec: Spec, out: Path) -> str:
         if not rows:
             continue
         wall = float(rows[-1]["wall_time"])
-        state_file = folder / "checkpoint" / "state.json"
-        resumes = json.loads(state_file.read_text()).get("resumes", 0) if state_file.exists() else 0
+        resumes = resumes_within(cfg, out)
         finished = "yes" if len(rows) == cfg.episodes or is_finished(cfg, out) else "no"
         lines.append(f"| {cfg.name} | {len(rows)} | {finished} | {wall:.0f} | {wall / len(rows):.2f} | {resumes} | {_best_eval_text(cfg, out)} |")
     return "\n".join(lines) + "\n"

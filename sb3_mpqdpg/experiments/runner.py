@@ -312,7 +312,7 @@ def _train(cfg: RunConfig, out: str | Path, deadline: float | None = None) -> di
     ckpt = folder / "checkpoint"
     _recover_checkpoint(ckpt)
     state_file = ckpt / "state.json"
-    state = json.loads(state_file.read_text()) if state_file.exists() else {"episodes": 0, "wall_time": 0.0, "resumes": 0}
+    state = json.loads(state_file.read_text()) if state_file.exists() else {"episodes": 0, "wall_time": 0.0, "resumes": 0, "resumed_at": []}
     missing = [name for name in CHECKPOINT_FILES if not (ckpt / name).exists()]
     if state["episodes"] > 0 and missing:  # a clone of the results without the large files: keep its rows
         raise FileNotFoundError(
@@ -345,6 +345,7 @@ def _train(cfg: RunConfig, out: str | Path, deadline: float | None = None) -> di
             model.get_env().seed(cfg.seed + 7919 * state["episodes"])
             model._last_obs = None
         state["resumes"] += 1
+        state.setdefault("resumed_at", []).append(state["episodes"])  # where each resume went on (from 2026-12-17)
     else:
         n_actions = int(np.prod(env.action_space.shape))
         params = load_hyperparams(cfg.conf, cfg.env_id, n_actions, copy.deepcopy(cfg.hyperparams))
