@@ -130,10 +130,12 @@ def table_rows(spec: Spec, out: Path) -> tuple[dict[tuple[str, str], Row], list[
         groups.setdefault((cfg.trajectory, cfg.variant), []).append(cfg)
     rows, missing = {}, []
     for key, cfgs in groups.items():
-        series = [read_rewards(cfg.folder(out))[: cfg.episodes] for cfg in cfgs]  # a run may have gone on under a longer spec
+        written = [read_rewards(cfg.folder(out)) for cfg in cfgs]
+        series = [w[: cfg.episodes] for w, cfg in zip(written, cfgs)]  # a run may have gone on under a longer spec
         complete = [len(s) == cfg.episodes for s, cfg in zip(series, cfgs)]
-        for s, cfg, full in zip(series, cfgs, complete):
-            if not full or not (cfg.folder(out) / "done.json").exists():
+        for w, s, cfg, full in zip(written, series, cfgs, complete):
+            # finished here: done.json, or carried past this spec's end by a longer spec (which deletes done.json)
+            if not full or not (len(w) > cfg.episodes or (cfg.folder(out) / "done.json").exists()):
                 left_out = " (not in the table)" if any(complete) and not full and len(s) else ""
                 missing.append(f"{cfg.name}: {len(s)} of {cfg.episodes} episodes{left_out}")
         kept = [(s, cfg.seed) for s, cfg, full in zip(series, cfgs, complete) if (full if any(complete) else len(s))]
