@@ -461,8 +461,8 @@ def test_a_spec_that_extends_another_runs_its_runs_further_and_the_first_report_
     assert now == run_line  # 3 episodes, finished, the wall time at 3, no resume within 3, the best evaluation
     assert "| 6 | yes |" in runs_table(longer, out)
     (folder / "done.json").unlink()  # as while the longer spec is still running: still finished for the first
-    assert table_rows(first, out)[1] == [] and "Missing" not in report(first, out, tmp_path / "figures")
-    report(first, out, tmp_path / "figures")  # Fig. 8: the path of the best evaluation within 3 is not kept
+    text = report(first, out, tmp_path / "figures")  # Fig. 8: the path of the best evaluation within 3 is not kept
+    assert table_rows(first, out)[1] == [] and "Missing" not in text
     (tmp_path / "loop.yml").write_text("extends: loop.yml\n")
     with pytest.raises(ValueError, match="extends it back"):
         load_spec(tmp_path / "loop.yml")
