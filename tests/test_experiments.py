@@ -801,3 +801,67 @@ def test_the_snapshot_reading_cache_keeps_rows_of_snapshots_gone_and_rereads_new
     assert again[2] == rows(full)[2] and again[4] == rows(full)[2].replace("| 2 |", "| 4 |", 1)
     with pytest.raises(ValueError, match="fixed start only"):
         diagnostics.over_training(folder, start=None, update_cache=True)
+
+
+def _clone_without_models(folder):
+    """What a clone of a results folder has of a run: its rows and state.json, not the large files."""
+    for name in ("model.zip", "replay_buffer.pkl", "random_state.pkl"):
+        (folder / "checkpoint" / name).unlink()
+    for path in [folder / "best_model.zip", folder / "model.zip", *(folder / "snapshots").glob("*.zip")]:
+        path.unlink(missing_ok=True)
+
+
+def test_a_run_whose_checkpoint_a_clone_lacks_is_rebuilt_from_episode_0_and_goes_on_as_it_would_have(tmp_path):
+    """--rebuild-checkpoints: the run is trained again beside its rows (stopped and resumed on the way),
+    its checkpoint swapped in, and its extension writes what a run never interrupted writes."""
+    from sb3_mpqdpg.experiments import run_one
+
+    short = load_spec(write_spec(tmp_path, name="lost", episodes=4, seeds="[0]", extra_variant=False, checkpoint_every=2))
+    longer = load_spec(write_spec(tmp_path, name="lost", episodes=6, seeds="[0]", extra_variant=False, checkpoint_every=2))
+    (cfg4,), (cfg6,) = short.runs(), longer.runs()
+    whole, cut = tmp_path / "whole", tmp_path / "cut"
+    run_one(cfg6, whole)
+    run_one(cfg4, cut)
+    folder = cfg4.folder(cut)
+    _clone_without_models(folder)
+    kept = {name: read_rows(folder / name) for name in ("episodes.csv", "eval.csv")}
+
+    with pytest.raises(FileNotFoundError, match="--rebuild-checkpoints"):
+        run_one(cfg6, cut)
+    stopped = run_one(cfg6, cut, deadline=time.time(), rebuild=True)  # to the rebuild's first checkpoint
+    assert stopped["stopped"] and stopped["episodes"] == 2 and stopped["rebuilding"] == 4
+    assert len(read_rows(folder / "rebuild" / "episodes.csv")) == 2
+    assert {name: read_rows(folder / name) for name in kept} == kept  # the kept rows untouched meanwhile
+
+    result = run_one(cfg6, cut, rebuild=True)
+    assert result["episodes"] == 6 and not (folder / "rebuild").exists()
+    assert (folder / "best_model.zip").exists()  # the best evaluation's model, rebuilt with the run
+    rows = {name: read_rows(folder / name) for name in kept}
+    for name in kept:
+        assert rows[name][: len(kept[name])] == kept[name], name  # as kept, wall times too
+        expected = read_rows(cfg6.folder(whole) / name)
+        for row in expected + rows[name]:
+            row.pop("wall_time", None)
+        assert rows[name] == expected, name  # the extension is an uninterrupted run's
+    final = json.loads((folder / "checkpoint" / "state.json").read_text())
+    assert final["resumed_at"] == [4] and final["rebuilt"]["episodes"] == 4 and final["resumes"] == 1
+
+
+def test_a_rebuild_that_writes_other_rows_than_the_kept_ones_stops_and_says_where(tmp_path):
+    from sb3_mpqdpg.experiments import RebuildMismatchError, run_one
+
+    (cfg,) = load_spec(write_spec(tmp_path, name="tampered", episodes=4, seeds="[0]", extra_variant=False, checkpoint_every=2)).runs()
+    out = tmp_path / "out"
+    run_one(cfg, out)
+    folder = cfg.folder(out)
+    _clone_without_models(folder)
+    rows = read_rows(folder / "episodes.csv")
+    rows[1]["total_reward"] = str(float(rows[1]["total_reward"]) + 1e-9)  # episode 2 as no run writes it
+    with open(folder / "episodes.csv", "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    longer = load_spec(write_spec(tmp_path, name="tampered", episodes=6, seeds="[0]", extra_variant=False, checkpoint_every=2))
+    with pytest.raises(RebuildMismatchError, match="episode 2 of episodes.csv"):
+        run_one(longer.runs()[0], out, deadline=time.time(), rebuild=True)
+    assert read_rows(folder / "episodes.csv") == rows and not (folder / "checkpoint" / "model.zip").exists()

@@ -58,6 +58,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--time-limit", default=None, metavar="DURATION",
                         help="run: stop each run at its first checkpoint after DURATION (5400, 90m, 2h30m) and "
                         "start no run after it; a later run resumes them")  # fmt: skip
+    parser.add_argument("--rebuild-checkpoints", action="store_true",
+                        help="run: train runs whose checkpoint lacks its model and replay buffer (a clone) again from "
+                             "episode 0 beside their rows, checked against them, instead of failing")  # fmt: skip
     parser.add_argument("--variant", default=None, help="export: the variant whose best agent to write")
     parser.add_argument("--trajectory", default=None, help="export: RT1 or RT2")
     parser.add_argument("--to", default="trained_agents", help="export: the agents folder (default trained_agents)")
@@ -75,7 +78,7 @@ def main(argv: list[str] | None = None) -> None:
         try:
             time_limit = None if args.time_limit is None else parse_duration(args.time_limit)
             results = run_spec(spec, out, address=args.address, num_cpus=args.num_cpus, executor=args.executor,
-                               only=args.only, time_limit=time_limit)  # fmt: skip
+                               only=args.only, time_limit=time_limit, rebuild=args.rebuild_checkpoints)  # fmt: skip
         except ValueError as exc:
             parser.error(str(exc))
         except RunsFailedError as exc:  # the other runs went on; the failed ones resume once mended

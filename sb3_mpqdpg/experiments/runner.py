@@ -18,6 +18,8 @@ Each run writes into its folder ``OUT/<trajectory>/<variant>/seed_<k>/``:
 - ``tensorboard/``, ``model.zip`` and ``done.json`` at the end;
 - ``error.log``: the traceback, where the run raised an exception (the spec's other runs go on;
   ``run_spec`` raises :class:`RunsFailedError` at the end); deleted when the run next finishes;
+- ``rebuild/``: while a run whose checkpoint a clone lacks is trained again from episode 0 to
+  rebuild it (``run --rebuild-checkpoints``), that run, checked against the rows kept (:func:`_rebuild`);
 - ``run.lock``: held (``flock``) by the process training the run, so that a second ``run`` of the
   spec started beside the first (another shell, another ``--only``) skips the run instead of
   writing into it too. The lock goes with its process, so a killed run leaves none behind; where
@@ -52,7 +54,7 @@ import sys
 import threading
 import time
 import traceback
-from dataclasses import asdict
+from dataclasses import asdict, replace
 from pathlib import Path
 from typing import Any
 
@@ -63,6 +65,7 @@ from sb3_mpqdpg.experiments.spec import REPO_ROOT, RunConfig, Spec
 
 EPISODE_FIELDS = ["episode", "timesteps", "total_reward", "rms_error", "wall_time"]
 EVAL_FIELDS = ["episode", "timesteps", "eval_reward", "eval_rms_error"]
+REBUILD_FOLDER = "rebuild"  # a run trained again from episode 0 to rebuild its checkpoint (run_one's rebuild)
 CHECKPOINT_FILES = ("model.zip", "replay_buffer.pkl")  # what checkpoint/ holds beside state.json ...
 RANDOM_STATE_FILE = "random_state.pkl"  # ... and this (none in checkpoints before 2026-12-15)
 
@@ -145,6 +148,12 @@ def _write_checkpoint(model, state: dict, ckpt: Path) -> None:
     model.save_replay_buffer(new / "replay_buffer.pkl")
     _save_random_state(model, new)
     _write_json(new / "state.json", state)
+    _swap_in(ckpt)
+
+
+def _swap_in(ckpt: Path) -> None:
+    """Put the whole ``checkpoint.new/`` (its ``state.json`` written last) in the place of ``ckpt``."""
+    new, old = _beside(ckpt)
     if ckpt.exists():
         os.replace(ckpt, old)
     os.replace(new, ckpt)
@@ -174,10 +183,7 @@ def _recorded(cfg: RunConfig) -> dict:
 
 def _truncate_csv(path: Path, fields: list[str], last_episode: int) -> None:
     """Keep the header and the rows up to ``last_episode`` (those covered by the checkpoint)."""
-    rows = []
-    if path.exists():
-        with open(path, newline="") as f:
-            rows = [r for r in csv.DictReader(f) if int(r["episode"]) <= last_episode]
+    rows = read_rows_upto(path, last_episode)
     with open(path, "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=fields)
         writer.writeheader()
@@ -196,6 +202,12 @@ def eval_starts(cfg: RunConfig) -> list[dict | int]:
 
 class RunLockedError(RuntimeError):
     """The run is being trained by another process (its ``run.lock`` is held)."""
+
+
+class RebuildMismatchError(RuntimeError):
+    """A run trained again from episode 0 (``rebuild``) wrote a row other than the one kept for that
+    episode: it does not reproduce on this machine (other library versions, say), so its checkpoint
+    cannot be rebuilt; the kept rows are left as they were, the rebuild in the run's ``rebuild/``."""
 
 
 class RunsFailedError(RuntimeError):
@@ -268,22 +280,29 @@ def best_evaluated(cfgs: list[RunConfig], out: str | Path) -> tuple[RunConfig, d
 
 def is_finished(cfg: RunConfig, out: str | Path) -> bool:
     """Has the run written ``done.json`` for ``cfg.episodes`` (or more, or with no checkpoint to extend)?"""
-    folder = cfg.folder(Path(out))
+    return _finished_in(cfg.folder(Path(out)), cfg.episodes)
+
+
+def _finished_in(folder: Path, episodes: int) -> bool:
     if not (folder / "done.json").exists():
         return False
-    episodes = json.loads((folder / "done.json").read_text())["episodes"]
-    return episodes >= cfg.episodes or not (folder / "checkpoint" / "state.json").exists()
+    return json.loads((folder / "done.json").read_text())["episodes"] >= episodes or not (folder / "checkpoint" / "state.json").exists()
 
 
-def run_one(cfg: RunConfig, out: str | Path, deadline: float | None = None) -> dict[str, Any]:
+def run_one(cfg: RunConfig, out: str | Path, deadline: float | None = None, rebuild: bool = False) -> dict[str, Any]:
     """Train one run to ``cfg.episodes`` episodes, resuming from its checkpoint if there is one
     (:class:`RunLockedError` if another process is training it), and return ``done.json``'s summary.
 
     ``deadline`` (a :func:`time.time`): the run stops at its first checkpoint at or past it (it
     always trains to one) and returns the summary with ``"stopped": True``, leaving no ``done.json``.
+
+    A run whose checkpoint has its ``state.json`` but not its model and replay buffer (a clone: git
+    keeps the rows, not the model) raises :class:`FileNotFoundError`; with ``rebuild`` it is trained
+    again from episode 0 instead (:func:`_rebuild`), beside its rows and checked against them.
     """
-    with run_lock(cfg.folder(Path(out))):
-        return _train(cfg, out, deadline)
+    folder = cfg.folder(Path(out))
+    with run_lock(folder):
+        return _train(cfg, folder, deadline, rebuild)
 
 
 def _summary(cfg: RunConfig, state: dict, timesteps: int, wall_time: float, **extra: Any) -> dict[str, Any]:
@@ -291,7 +310,7 @@ def _summary(cfg: RunConfig, state: dict, timesteps: int, wall_time: float, **ex
             "resumes": state["resumes"], **extra}  # fmt: skip
 
 
-def _train(cfg: RunConfig, out: str | Path, deadline: float | None = None) -> dict[str, Any]:
+def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild: bool = False) -> dict[str, Any]:
     import gymnasium as gym
     import torch as th
     from stable_baselines3.common.callbacks import BaseCallback
@@ -303,9 +322,8 @@ def _train(cfg: RunConfig, out: str | Path, deadline: float | None = None) -> di
     from sb3_mpqdpg.evaluation import run_episode
     from sb3_mpqdpg.zoo import load_hyperparams
 
-    folder = cfg.folder(Path(out))
     done_file = folder / "done.json"
-    if is_finished(cfg, out):
+    if _finished_in(folder, cfg.episodes):
         return json.loads(done_file.read_text())
     done_file.unlink(missing_ok=True)  # the spec may ask for more episodes: go on from the final checkpoint
     th.set_num_threads(1)
@@ -315,10 +333,14 @@ def _train(cfg: RunConfig, out: str | Path, deadline: float | None = None) -> di
     state = json.loads(state_file.read_text()) if state_file.exists() else {"episodes": 0, "wall_time": 0.0, "resumes": 0, "resumed_at": []}
     missing = [name for name in CHECKPOINT_FILES if not (ckpt / name).exists()]
     if state["episodes"] > 0 and missing:  # a clone of the results without the large files: keep its rows
+        if rebuild:
+            return _rebuild(cfg, folder, state, deadline)
         raise FileNotFoundError(
             f"{cfg.name}: checkpoint/state.json is at episode {state['episodes']} but checkpoint/{' and '.join(missing)} "
             f"is missing (git keeps a run's CSVs, not its model: docs/experiments.md); bring the checkpoint from the "
-            f"machine that trained the run, or delete {folder} to train it again from episode 0")
+            f"machine that trained the run, or rebuild it (run --rebuild-checkpoints: trained again from episode 0 "
+            f"beside the rows kept, checked against them)")
+    shutil.rmtree(folder / REBUILD_FOLDER, ignore_errors=True)  # a rebuild swapped in just before a crash
     _truncate_csv(folder / "episodes.csv", EPISODE_FIELDS, state["episodes"])
     _truncate_csv(folder / "eval.csv", EVAL_FIELDS, state["episodes"])
     for episode, path in find_snapshots(folder):  # taken after the checkpoint: to be taken again
@@ -442,11 +464,73 @@ def _train(cfg: RunConfig, out: str | Path, deadline: float | None = None) -> di
     return summary
 
 
-def _run_unless_late(cfg: RunConfig, out: str | Path, deadline: float | None) -> dict[str, Any] | None:
+def _rebuild(cfg: RunConfig, folder: Path, kept: dict, deadline: float | None) -> dict[str, Any]:
+    """Rebuild the checkpoint a clone lacks (git keeps ``state.json``, not the model and replay
+    buffer) by training the run again from episode 0 up to that checkpoint's episode, in
+    ``folder/rebuild/`` (a run of its own: checkpointed, stopped at ``deadline``, resumed by the next
+    ``run``). A run writes the same rows whenever it is run, resumed or not (bit for bit on the same
+    library versions), so every row it writes again is checked against the row kept for that episode
+    (all but the wall time), at each stop: a difference raises :class:`RebuildMismatchError`, naming it.
+    Once it is at the kept checkpoint's episode, its checkpoint (with the kept ``state.json``'s wall
+    time and resumes, and ``rebuilt``: the rebuild's own wall time) replaces the kept one, its policy
+    snapshots and ``best_model.zip`` (where it is the kept best evaluation's) fill in those the clone
+    lacks, ``rebuild/`` goes, and the run goes on from there as if its checkpoint had been there."""
+    shadow = folder / REBUILD_FOLDER
+    target = kept["episodes"]
+    shadow.mkdir(exist_ok=True)
+    again = _train(replace(cfg, episodes=target), shadow, deadline)
+    _check_rebuilt(cfg, folder, shadow, again["episodes"], target)
+    if again.get("stopped"):
+        return {**again, "run": _recorded(cfg), "rebuilding": target}
+    ckpt, rebuilt = folder / "checkpoint", shadow / "checkpoint"
+    new, _ = _beside(ckpt)
+    shutil.rmtree(new, ignore_errors=True)
+    shutil.copytree(rebuilt, new)
+    own = json.loads((rebuilt / "state.json").read_text())
+    _write_json(new / "state.json", {**kept, "rebuilt": {"episodes": target, "wall_time": own["wall_time"]}})
+    _swap_in(ckpt)
+    (folder / "snapshots").mkdir(exist_ok=True)
+    for episode, path in find_snapshots(shadow):
+        if not snapshot_path(folder, episode).exists():
+            os.replace(path, snapshot_path(folder, episode))
+    best, best_again = read_best_eval(folder), read_best_eval(shadow)
+    if best is not None and best_again is not None and int(best["episode"]) == int(best_again["episode"]) \
+            and not (folder / "best_model.zip").exists():  # fmt: skip
+        os.replace(shadow / "best_model.zip", folder / "best_model.zip")
+    shutil.rmtree(shadow)
+    return _train(cfg, folder, deadline)
+
+
+def _check_rebuilt(cfg: RunConfig, folder: Path, shadow: Path, upto: int, target: int) -> None:
+    """Every row the rebuild wrote up to episode ``upto`` is the row kept for that episode (the
+    rebuild's evaluation at ``target``, its last episode, may be one the kept run did not make)."""
+    for name in ("episodes.csv", "eval.csv"):
+        kept, again = ({int(r["episode"]): r for r in read_rows_upto(f / name, upto)} for f in (folder, shadow))
+        if name == "eval.csv" and target not in kept:
+            again.pop(target, None)
+        for episode in sorted(set(kept) | set(again)):
+            a, b = ({k: v for k, v in r.items() if k != "wall_time"} if r else None
+                    for r in (kept.get(episode), again.get(episode)))  # fmt: skip
+            if a != b:
+                raise RebuildMismatchError(
+                    f"{cfg.name}: trained again from episode 0 to rebuild its checkpoint, it wrote {b} for episode "
+                    f"{episode} of {name} where the row kept reads {a}: the run does not reproduce here (other library "
+                    f"versions?), so its checkpoint cannot be rebuilt; the kept rows are as they were, the rebuild in {shadow}")
+
+
+def read_rows_upto(path: Path, last_episode: int) -> list[dict[str, str]]:
+    """A run's CSV rows (``episodes.csv`` or ``eval.csv``) up to ``last_episode``; none where it is missing."""
+    if not path.exists():
+        return []
+    with open(path, newline="") as f:
+        return [r for r in csv.DictReader(f) if int(r["episode"]) <= last_episode]
+
+
+def _run_unless_late(cfg: RunConfig, out: str | Path, deadline: float | None, rebuild: bool = False) -> dict[str, Any] | None:
     """:func:`run_one`, or ``None`` without starting where ``deadline`` has passed (a run queued on Ray)."""
     if deadline is not None and time.time() >= deadline:
         return None
-    return run_one(cfg, out, deadline)
+    return run_one(cfg, out, deadline, rebuild)
 
 
 def episodes_written(runs: list[RunConfig], out: Path) -> int:
@@ -475,7 +559,8 @@ def select_runs(spec: Spec, only: list[str] | None = None) -> list[RunConfig]:
 
 
 def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: int | None = None,
-             executor: str = "ray", only: list[str] | None = None, time_limit: float | None = None) -> list[dict[str, Any]]:  # fmt: skip
+             executor: str = "ray", only: list[str] | None = None, time_limit: float | None = None,
+             rebuild: bool = False) -> list[dict[str, Any]]:  # fmt: skip
     """Run every run of ``spec`` not finished yet: on Ray (local by default, ``address`` for a cluster)
     or one after the other in this process (``executor="serial"``), and return the finished runs'
     summaries. A progress bar shows runs done and running, and the training episodes written out of
@@ -487,7 +572,9 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
     ``run`` goes on with them. A run that raises an exception does not stop the others: its
     traceback goes to its ``error.log`` and a message, and once every other run has ended
     :class:`RunsFailedError` names the failed runs (a later ``run`` resumes them from their last
-    checkpoint, once the cause is mended)."""
+    checkpoint, once the cause is mended). ``rebuild``: runs whose checkpoint lacks its model and
+    replay buffer (a clone of the results) are trained again from episode 0 to rebuild it, checked
+    row by row against the rows kept, instead of failing (:func:`run_one`)."""
     from tqdm import tqdm
 
     if time_limit is not None and not (isinstance(time_limit, (int, float)) and time_limit >= 0):
@@ -522,7 +609,8 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
         if result is None:
             bar.write(f"not started {cfg.name}: the time limit has passed", file=sys.stderr)
         elif result.get("stopped"):
-            bar.write(f"stopped {cfg.name} at its checkpoint of episode {result['episodes']} (time limit); "
+            rebuilding = f" (rebuilding its checkpoint of episode {result['rebuilding']})" if "rebuilding" in result else ""
+            bar.write(f"stopped {cfg.name} at its checkpoint of episode {result['episodes']}{rebuilding} (time limit); "
                       "a later run resumes it", file=sys.stderr)  # fmt: skip
         else:
             (cfg.folder(out) / "error.log").unlink(missing_ok=True)
@@ -554,7 +642,7 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
             ticker = threading.Thread(target=tick, args=(stop, cfg.name), daemon=True)
             ticker.start()
             try:
-                collect(cfg, run_one(cfg, out, deadline))  # not late: checked above
+                collect(cfg, run_one(cfg, out, deadline, rebuild))  # not late: checked above
             except RunLockedError as error:
                 skip(cfg, error)
             except Exception as error:  # noqa: BLE001  (one run's failure does not end the queue)
@@ -574,7 +662,7 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
         else:
             ray.init(num_cpus=num_cpus or os.cpu_count(), include_dashboard=False, log_to_driver=False)
     remote = ray.remote(num_cpus=1, max_retries=0)(_run_unless_late)
-    pending = {remote.remote(cfg, str(out.resolve()), deadline): cfg for cfg in todo}
+    pending = {remote.remote(cfg, str(out.resolve()), deadline, rebuild): cfg for cfg in todo}
     while pending:
         show(len(pending))
         ready, _ = ray.wait(list(pending), num_returns=1, timeout=5.0)
