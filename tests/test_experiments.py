@@ -828,10 +828,14 @@ def test_a_run_whose_checkpoint_a_clone_lacks_is_rebuilt_from_episode_0_and_goes
 
     with pytest.raises(FileNotFoundError, match="--rebuild-checkpoints"):
         run_one(cfg6, cut)
+    assert run_one(cfg4, cut)["episodes"] == 4  # still finished for the shorter spec: done.json kept
     stopped = run_one(cfg6, cut, deadline=time.time(), rebuild=True)  # to the rebuild's first checkpoint
     assert stopped["stopped"] and stopped["episodes"] == 2 and stopped["rebuilding"] == 4
     assert len(read_rows(folder / "rebuild" / "episodes.csv")) == 2
     assert {name: read_rows(folder / name) for name in kept} == kept  # the kept rows untouched meanwhile
+    assert table_rows(short, cut)[1] == [] and "| RT1/ddpg/seed_0 | 4 | yes |" in runs_table(short, cut)  # nor missing
+    (folder / "done.json").unlink()  # as a crash after the last checkpoint, or a spec carrying the run on, leaves it
+    assert table_rows(short, cut)[1] == [] and "| RT1/ddpg/seed_0 | 4 | yes |" in runs_table(short, cut)
 
     result = run_one(cfg6, cut, rebuild=True)
     assert result["episodes"] == 6 and not (folder / "rebuild").exists()

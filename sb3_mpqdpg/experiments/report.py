@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sb3_mpqdpg.experiments.runner import is_finished, read_best_eval
+from sb3_mpqdpg.experiments.runner import read_best_eval
 from sb3_mpqdpg.experiments.spec import RunConfig, Spec
 
 #: Table I of the paper: (R_best, R_av, STD-DEV_R, IR_n) per trajectory and algorithm.
@@ -133,9 +133,10 @@ def table_rows(spec: Spec, out: Path) -> tuple[dict[tuple[str, str], Row], list[
         written = [read_rewards(cfg.folder(out)) for cfg in cfgs]
         series = [w[: cfg.episodes] for w, cfg in zip(written, cfgs)]  # a run may have gone on under a longer spec
         complete = [len(s) == cfg.episodes for s, cfg in zip(series, cfgs)]
-        for w, s, cfg, full in zip(written, series, cfgs, complete):
-            # finished here: done.json, or carried past this spec's end by a longer spec (which deletes done.json)
-            if not full or not (len(w) > cfg.episodes or (cfg.folder(out) / "done.json").exists()):
+        for s, cfg, full in zip(series, cfgs, complete):
+            # all its rows here is finished here: done.json may be gone (a longer spec carrying it on, a rebuild
+            # of its checkpoint) or not yet written (a crash after its last checkpoint), as the runs table reads it
+            if not full:
                 left_out = " (not in the table)" if any(complete) and not full and len(s) else ""
                 missing.append(f"{cfg.name}: {len(s)} of {cfg.episodes} episodes{left_out}")
         kept = [(s, cfg.seed) for s, cfg, full in zip(series, cfgs, complete) if (full if any(complete) else len(s))]
@@ -290,7 +291,7 @@ def runs_table(spec: Spec, out: Path) -> str:
             continue
         wall = float(rows[-1]["wall_time"])
         resumes = resumes_within(cfg, out)
-        finished = "yes" if len(rows) == cfg.episodes or is_finished(cfg, out) else "no"
+        finished = "yes" if len(rows) == cfg.episodes else "no"
         lines.append(f"| {cfg.name} | {len(rows)} | {finished} | {wall:.0f} | {wall / len(rows):.2f} | {resumes} | {_best_eval_text(cfg, out)} |")
     return "\n".join(lines) + "\n"
 

@@ -325,7 +325,6 @@ def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild:
     done_file = folder / "done.json"
     if _finished_in(folder, cfg.episodes):
         return json.loads(done_file.read_text())
-    done_file.unlink(missing_ok=True)  # the spec may ask for more episodes: go on from the final checkpoint
     th.set_num_threads(1)
     ckpt = folder / "checkpoint"
     _recover_checkpoint(ckpt)
@@ -341,6 +340,7 @@ def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild:
             f"machine that trained the run, or rebuild it (run --rebuild-checkpoints: trained again from episode 0 "
             f"beside the rows kept, checked against them)")
     shutil.rmtree(folder / REBUILD_FOLDER, ignore_errors=True)  # a rebuild swapped in just before a crash
+    done_file.unlink(missing_ok=True)  # the spec may ask for more episodes: go on from the final checkpoint
     _truncate_csv(folder / "episodes.csv", EPISODE_FIELDS, state["episodes"])
     _truncate_csv(folder / "eval.csv", EVAL_FIELDS, state["episodes"])
     for episode, path in find_snapshots(folder):  # taken after the checkpoint: to be taken again
@@ -514,8 +514,8 @@ def _check_rebuilt(cfg: RunConfig, folder: Path, shadow: Path, upto: int, target
             if a != b:
                 raise RebuildMismatchError(
                     f"{cfg.name}: trained again from episode 0 to rebuild its checkpoint, it wrote {b} for episode "
-                    f"{episode} of {name} where the row kept reads {a}: the run does not reproduce here (other library "
-                    f"versions?), so its checkpoint cannot be rebuilt; the kept rows are as they were, the rebuild in {shadow}")
+                    f"{episode} of {name} where the row kept reads {a}: the run does not reproduce on this machine "
+                    f"(another kind of CPU, other library versions), so its checkpoint cannot be rebuilt; the kept rows are as they were, the rebuild in {shadow}")
 
 
 def read_rows_upto(path: Path, last_episode: int) -> list[dict[str, str]]:
