@@ -206,8 +206,8 @@ class RunLockedError(RuntimeError):
 
 class RebuildMismatchError(RuntimeError):
     """A run trained again from episode 0 (``rebuild``) wrote a row other than the one kept for that
-    episode: it does not reproduce on this machine (other library versions, say), so its checkpoint
-    cannot be rebuilt; the kept rows are left as they were, the rebuild in the run's ``rebuild/``."""
+    episode: it does not reproduce on this machine (another kind of CPU, other library versions), so
+    its checkpoint cannot be rebuilt; the kept rows are left as they were, the rebuild in the run's ``rebuild/``."""
 
 
 class RunsFailedError(RuntimeError):
@@ -489,9 +489,9 @@ def _rebuild(cfg: RunConfig, folder: Path, kept: dict, deadline: float | None) -
     own = json.loads((rebuilt / "state.json").read_text())
     _write_json(new / "state.json", {**kept, "rebuilt": {"episodes": target, "wall_time": own["wall_time"]}})
     _swap_in(ckpt)
-    (folder / "snapshots").mkdir(exist_ok=True)
     for episode, path in find_snapshots(shadow):
         if not snapshot_path(folder, episode).exists():
+            snapshot_path(folder, episode).parent.mkdir(exist_ok=True)
             os.replace(path, snapshot_path(folder, episode))
     best, best_again = read_best_eval(folder), read_best_eval(shadow)
     if best is not None and best_again is not None and int(best["episode"]) == int(best_again["episode"]) \
@@ -515,7 +515,8 @@ def _check_rebuilt(cfg: RunConfig, folder: Path, shadow: Path, upto: int, target
                 raise RebuildMismatchError(
                     f"{cfg.name}: trained again from episode 0 to rebuild its checkpoint, it wrote {b} for episode "
                     f"{episode} of {name} where the row kept reads {a}: the run does not reproduce on this machine "
-                    f"(another kind of CPU, other library versions), so its checkpoint cannot be rebuilt; the kept rows are as they were, the rebuild in {shadow}")
+                    f"(another kind of CPU, other library versions), so its checkpoint cannot be rebuilt; the kept "
+                    f"rows are as they were, the rebuild in {shadow}")
 
 
 def read_rows_upto(path: Path, last_episode: int) -> list[dict[str, str]]:
