@@ -130,12 +130,11 @@ def table_rows(spec: Spec, out: Path) -> tuple[dict[tuple[str, str], Row], list[
         groups.setdefault((cfg.trajectory, cfg.variant), []).append(cfg)
     rows, missing = {}, []
     for key, cfgs in groups.items():
-        written = [read_rewards(cfg.folder(out)) for cfg in cfgs]
-        series = [w[: cfg.episodes] for w, cfg in zip(written, cfgs)]  # a run may have gone on under a longer spec
+        series = [read_rewards(cfg.folder(out))[: cfg.episodes] for cfg in cfgs]  # a run may have gone on under a longer spec
         complete = [len(s) == cfg.episodes for s, cfg in zip(series, cfgs)]
         for s, cfg, full in zip(series, cfgs, complete):
-            # all its rows here is finished here: done.json may be gone (a longer spec carrying it on, a rebuild
-            # of its checkpoint) or not yet written (a crash after its last checkpoint), as the runs table reads it
+            # a run with all the spec's rows is finished here, done.json or not (a longer spec carrying it on
+            # deletes it; a crash after the last checkpoint leaves none): as the runs table reads it
             if not full:
                 left_out = " (not in the table)" if any(complete) and not full and len(s) else ""
                 missing.append(f"{cfg.name}: {len(s)} of {cfg.episodes} episodes{left_out}")

@@ -286,7 +286,8 @@ def is_finished(cfg: RunConfig, out: str | Path) -> bool:
 def _finished_in(folder: Path, episodes: int) -> bool:
     if not (folder / "done.json").exists():
         return False
-    return json.loads((folder / "done.json").read_text())["episodes"] >= episodes or not (folder / "checkpoint" / "state.json").exists()
+    done = json.loads((folder / "done.json").read_text())["episodes"]
+    return done >= episodes or not (folder / "checkpoint" / "state.json").exists()
 
 
 def run_one(cfg: RunConfig, out: str | Path, deadline: float | None = None, rebuild: bool = False) -> dict[str, Any]:
@@ -469,7 +470,7 @@ def _rebuild(cfg: RunConfig, folder: Path, kept: dict, deadline: float | None) -
     buffer) by training the run again from episode 0 up to that checkpoint's episode, in
     ``folder/rebuild/`` (a run of its own: checkpointed, stopped at ``deadline``, resumed by the next
     ``run``). A run writes the same rows whenever it is run, resumed or not (bit for bit on the same
-    library versions), so every row it writes again is checked against the row kept for that episode
+    kind of machine and library versions), so every row it writes again is checked against the row kept for that episode
     (all but the wall time), at each stop: a difference raises :class:`RebuildMismatchError`, naming it.
     Once it is at the kept checkpoint's episode, its checkpoint (with the kept ``state.json``'s wall
     time and resumes, and ``rebuilt``: the rebuild's own wall time) replaces the kept one, its policy
@@ -490,9 +491,9 @@ def _rebuild(cfg: RunConfig, folder: Path, kept: dict, deadline: float | None) -
     _write_json(new / "state.json", {**kept, "rebuilt": {"episodes": target, "wall_time": own["wall_time"]}})
     _swap_in(ckpt)
     for episode, path in find_snapshots(shadow):
-        if not snapshot_path(folder, episode).exists():
-            snapshot_path(folder, episode).parent.mkdir(exist_ok=True)
-            os.replace(path, snapshot_path(folder, episode))
+        if not (dest := snapshot_path(folder, episode)).exists():
+            dest.parent.mkdir(exist_ok=True)
+            os.replace(path, dest)
     best, best_again = read_best_eval(folder), read_best_eval(shadow)
     if best is not None and best_again is not None and int(best["episode"]) == int(best_again["episode"]) \
             and not (folder / "best_model.zip").exists():  # fmt: skip
