@@ -136,7 +136,7 @@ def table_rows(spec: Spec, out: Path) -> tuple[dict[tuple[str, str], Row], list[
             # a run with all the spec's rows is finished here, done.json or not (a longer spec carrying it on
             # deletes it; a crash after the last checkpoint leaves none): as the runs table reads it
             if not full:
-                left_out = " (not in the table)" if any(complete) and not full and len(s) else ""
+                left_out = " (not in the table)" if any(complete) and len(s) else ""
                 missing.append(f"{cfg.name}: {len(s)} of {cfg.episodes} episodes{left_out}")
         kept = [(s, cfg.seed) for s, cfg, full in zip(series, cfgs, complete) if (full if any(complete) else len(s))]
         if not kept:
