@@ -13,7 +13,7 @@ MODE ?= train
 # in git but for the models (experiments/results/.gitignore)
 RESULTS ?= experiments/results
 
-.PHONY: install test demo benchmark results clean
+.PHONY: install test lint demo benchmark results clean
 
 $(STAMP): setup.cfg pyproject.toml constraints.txt
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -25,6 +25,11 @@ install: $(STAMP)
 
 test: $(STAMP)
 	$(PY) -m pytest -q -n 2 tests
+
+# ruff with SB3's rule set (pyproject.toml): the checks, then the formatting (`ruff format .` applies it)
+lint: $(STAMP)
+	$(PY) -m ruff check .
+	$(PY) -m ruff format --check .
 
 demo: $(STAMP)
 	$(PY) -m sb3_mpqdpg.demo $(if $(filter replay,$(MODE)),--replay,) $(DEMO_ARGS)

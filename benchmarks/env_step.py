@@ -45,8 +45,10 @@ def main() -> None:
         for name, env in made.items():
             results[name].append(steps_per_second(env, args.steps))
     base = statistics.median(results["Pendulum-v1"])
-    print(f"# env_step: {platform.processor() or platform.machine()}, python {platform.python_version()}, "
-          f"numpy {np.__version__}, {args.repeats} alternating repeats x {args.steps} steps")
+    print(
+        f"# env_step: {platform.processor() or platform.machine()}, python {platform.python_version()}, "
+        f"numpy {np.__version__}, {args.repeats} alternating repeats x {args.steps} steps"
+    )
     print(f"{'env':45s} {'steps/s (median)':>16s} {'ratio to Pendulum':>18s}")
     for name, values in results.items():
         med = statistics.median(values)

@@ -12,15 +12,15 @@ from envs.trajectories import FIXED_STARTS, PAPER_FIXED_START, PAPER_TASKS, Init
 
 ENV_IDS = ("RemusTracking-v0", "RemusTracking-RT1-v0", "RemusTracking-RT2-v0")
 
-for _env_id, _trajectory in zip(ENV_IDS, ("RT1", "RT1", "RT2")):
+for _env_id, _trajectory in zip(ENV_IDS, ("RT1", "RT1", "RT2"), strict=True):
     if _env_id not in registry:
         register(id=_env_id, entry_point="envs.remus_tracking:RemusTrackingEnv", kwargs={"trajectory": _trajectory})
 
 __all__ = [
     "ENV_IDS",
+    "FIXED_STARTS",
     "MAX_RUDDER",
     "MAX_THRUST",
-    "FIXED_STARTS",
     "PAPER_FIXED_START",
     "PAPER_TASKS",
     "InitialStateRanges",

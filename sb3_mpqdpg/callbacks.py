@@ -56,9 +56,7 @@ class TrackingMetricsCallback(BaseCallback):
         self._rewards = np.zeros(n)
         space = self.training_env.action_space
         self._low, self._high = space.low.astype(np.float64), space.high.astype(np.float64)
-        self._writer = next(
-            (f.writer for f in self.logger.output_formats if isinstance(f, TensorBoardOutputFormat)), None
-        )
+        self._writer = next((f.writer for f in self.logger.output_formats if isinstance(f, TensorBoardOutputFormat)), None)
 
     def _on_step(self) -> bool:
         infos: list[dict[str, Any]] = self.locals["infos"]
@@ -127,7 +125,9 @@ class TrackingEvalCallback(BaseCallback):
     def evaluate(self) -> EpisodeRecord:
         record = run_episode(self.model, self.eval_env, seed=self.seed, options=self.start)
         space = self.eval_env.action_space
-        metrics = episode_metrics(record.tracking_error, record.tau, space.low.astype(np.float64), space.high.astype(np.float64))
+        metrics = episode_metrics(
+            record.tracking_error, record.tau, space.low.astype(np.float64), space.high.astype(np.float64)
+        )
         metrics["episode_reward"] = record.total_reward
         for key, value in metrics.items():
             self.logger.record(f"eval_tracking/{key}", value)
@@ -135,7 +135,9 @@ class TrackingEvalCallback(BaseCallback):
             self.logger.record("eval_tracking/trajectory", Figure(self._path_figure(record), close=True),
                                exclude=("stdout", "log", "json", "csv"))  # fmt: skip
         if self.verbose:
-            print(f"eval at {self.num_timesteps} steps: total reward {record.total_reward:.1f}, RMS error {record.rms_error:.2f} m")
+            print(
+                f"eval at {self.num_timesteps} steps: total reward {record.total_reward:.1f}, RMS error {record.rms_error:.2f} m"
+            )
         self.logger.dump(self.num_timesteps)  # as SB3's EvalCallback: written at the right timestep
         self.last_record = record
         return record

@@ -55,8 +55,11 @@ def parse_args(argv=None) -> argparse.Namespace:
                         help="--replay: whose published agent (default mpqdpg; ddpg_paper: the DDPG baseline)")  # fmt: skip
     parser.add_argument("--exp-id", type=int, default=1,
                         help="--replay: the agent's experiment id (default 1, the published one; see trained_agents/README.md)")  # fmt: skip
-    parser.add_argument("--agents", default=str(Path(__file__).resolve().parents[1] / "trained_agents"),
-                        help="folder of published agents (for --replay)")
+    parser.add_argument(
+        "--agents",
+        default=str(Path(__file__).resolve().parents[1] / "trained_agents"),
+        help="folder of published agents (for --replay)",
+    )
     args = parser.parse_args(argv)
     if args.timesteps < 1:
         parser.error("--timesteps must be >= 1")

@@ -121,8 +121,9 @@ def _cached_rows(run_folder: Path) -> dict[int, tuple[str, float]]:
     return rows
 
 
-def over_training(run_folder: str | Path, start: dict | str | None = "fixed", samples: int = 200, seed: int = 0,
-                  update_cache: bool = False) -> str:
+def over_training(
+    run_folder: str | Path, start: dict | str | None = "fixed", samples: int = 200, seed: int = 0, update_cache: bool = False
+) -> str:
     """A markdown table of a run's snapshots (see the module docstring), each one's own episode from
     ``start``: ``"fixed"`` (the trajectory's fixed start), a start dict, or None (a random start).
 

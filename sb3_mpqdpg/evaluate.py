@@ -117,7 +117,7 @@ def evaluate(specs: list[str], env_id: str, episodes: int, seed: int, start: dic
     for name, records in results.items():
         metrics = [episode_metrics(r.tracking_error, r.tau, low, high) for r in records]
         totals = np.array([r.total_reward for r in records])
-        for i, (r, m) in enumerate(zip(records, metrics)):
+        for i, (r, m) in enumerate(zip(records, metrics, strict=True)):
             rows.append({"controller": name, "episode": i, "seed": seed + i, "total_reward": r.total_reward, **m,
                          "diverged": r.diverged})  # fmt: skip
         mean = {k: float(np.mean([m[k] for m in metrics])) for k in metrics[0]}
@@ -145,7 +145,9 @@ def evaluate(specs: list[str], env_id: str, episodes: int, seed: int, start: dic
 
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("controllers", nargs="+", help=f"controller names {sorted(CONTROLLERS)} or saved models [algo:]path.zip")
+    parser.add_argument(
+        "controllers", nargs="+", help=f"controller names {sorted(CONTROLLERS)} or saved models [algo:]path.zip"
+    )
     parser.add_argument("--env", default="RemusTracking-RT1-v0")
     parser.add_argument("--episodes", type=int, default=20)
     parser.add_argument("--seed", type=int, default=0)

@@ -70,7 +70,13 @@ def run_episode(controller: Any, env: gym.Env, seed: int | None = None, options:
         diverged = bool(info["diverged"])
         done = terminated or truncated
     return EpisodeRecord(
-        np.array(times), np.array(states), np.array(refs), np.array(errors), np.array(taus), np.array(rewards), diverged,
+        np.array(times),
+        np.array(states),
+        np.array(refs),
+        np.array(errors),
+        np.array(taus),
+        np.array(rewards),
+        diverged,
         np.array(observations),
     )
 

@@ -124,7 +124,9 @@ if __name__ == "__main__":
     main()
 
 
-def load_hyperparams(conf_file: str | Path, env_id: str, n_actions: int, overrides: dict[str, Any] | None = None) -> dict[str, Any]:
+def load_hyperparams(
+    conf_file: str | Path, env_id: str, n_actions: int, overrides: dict[str, Any] | None = None
+) -> dict[str, Any]:
     """The constructor keyword arguments of one env block of a zoo config, as rl_zoo3 would build them.
 
     Handles what this project's configs use: ``policy_kwargs`` (a Python string), ``noise_type`` /
@@ -156,7 +158,9 @@ def load_hyperparams(conf_file: str | Path, env_id: str, n_actions: int, overrid
         if noise_std is None:
             raise ValueError(f"{conf_file}: noise_type needs noise_std")
         if "ornstein-uhlenbeck" in noise_type:
-            params["action_noise"] = ornstein_uhlenbeck_noise(n_actions, sigma=noise_std, dt=1e-2 if noise_dt is None else noise_dt)
+            params["action_noise"] = ornstein_uhlenbeck_noise(
+                n_actions, sigma=noise_std, dt=1e-2 if noise_dt is None else noise_dt
+            )
         elif "normal" in noise_type:
             params["action_noise"] = NormalActionNoise(np.zeros(n_actions), noise_std * np.ones(n_actions))
         else:

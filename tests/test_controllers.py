@@ -12,6 +12,7 @@ from sb3_mpqdpg.evaluate import evaluate, main, parse_start, split_label
 from sb3_mpqdpg.evaluation import run_episode
 
 from envs.trajectories import PAPER_FIXED_START as PAPER_START
+
 #: RMS tracking error after the first 20 s from the paper's fixed start on RT1, measured
 #: (los-pid 0.072 m, pidnn 0.114 m, rbf-nn 0.063 m; docs/controllers.md), with ~40% to spare.
 LATE_RMS_BOUND = {"los-pid": 0.10, "pidnn": 0.16, "rbf-nn": 0.09}

@@ -78,7 +78,7 @@ def test_same_seed_same_episode_and_paper_initial_ranges():
         return info["state"], np.array(out)
 
     s1, a = rollout(7)
-    s2, b = rollout(7)
+    _s2, b = rollout(7)
     s3, c = rollout(8)
     np.testing.assert_array_equal(a, b)
     assert not np.array_equal(a, c)
@@ -136,8 +136,8 @@ def test_forward_only_thrust_and_custom_options():
     env = RemusTrackingEnv("RT2", thrust_bounds=(0.0, 86.0), Ts=0.05, episode_steps=20, H=np.diag([0.01, 1.0]))
     assert env.action_space.low[0] == 0.0
     env.reset(seed=0)
-    for k in range(20):
-        _, reward, terminated, truncated, info = env.step([-50.0, 0.1])
+    for _k in range(20):
+        _, reward, _terminated, truncated, info = env.step([-50.0, 0.1])
         assert info["tau"][0] == 0.0
         e = info["tracking_error"]
         assert reward == pytest.approx(-(e @ e + 1.0 * 0.1**2))
@@ -151,7 +151,7 @@ def test_custom_trajectory_and_its_validation():
     env = RemusTrackingEnv(line, episode_steps=100)
     _, info = env.reset(seed=0)
     assert -1 <= info["state"][0] <= 1 and 1 <= info["state"][1] <= 3
-    (xl, xh), (yl, yh) = env.position_bounds
+    (xl, xh), (_yl, _yh) = env.position_bounds
     assert xl == pytest.approx(-20.0) and xh == pytest.approx(10.1 + 20.0)
     with pytest.raises(ValueError, match="shape"):
         RemusTrackingEnv(lambda t: np.array([t, t, t]))

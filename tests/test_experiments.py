@@ -35,7 +35,10 @@ variants:
   ddpg: {{algo: ddpg_paper, conf: zoo_configs/ddpg_paper.yml, hyperparams: {SMALL}}}
 """
     if extra_variant:
-        text += "  mpqdpg-n2: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {n_actors: 2, n_critics: 2, policy_kwargs: {net_arch: [8, 8]}, learning_starts: 30}}\n"
+        text += (
+            "  mpqdpg-n2: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml,"
+            " hyperparams: {n_actors: 2, n_critics: 2, policy_kwargs: {net_arch: [8, 8]}, learning_starts: 30}}\n"
+        )
     path = tmp_path / f"{name}.yml"
     path.write_text(text)
     return path
@@ -67,7 +70,10 @@ def test_tiny_spec_runs_through_ray(tmp_path):
         assert (folder / "model.zip").exists() and list((folder / "tensorboard").rglob("events.out.tfevents.*"))
         assert (folder / "model.zip").read_bytes() == (folder / "checkpoint" / "model.zip").read_bytes()  # the final model
         conf = {"ddpg": "zoo_configs/ddpg_paper.yml", "mpqdpg-n2": "zoo_configs/mpqdpg.yml"}[cfg.variant]
-        for recorded in (json.loads((folder / "config.json").read_text()), json.loads((folder / "done.json").read_text())["run"]):
+        for recorded in (
+            json.loads((folder / "config.json").read_text()),
+            json.loads((folder / "done.json").read_text())["run"],
+        ):
             assert recorded["conf"] == conf  # the same in every clone
     text = report(spec, out)
     assert "| ddpg | 2 | 3 |" in text and "| mpqdpg-n2 | 2 | 3 |" in text and "Missing" not in text
@@ -194,20 +200,25 @@ def test_partial_results_are_reported_as_missing(tmp_path):
     (folder / "episodes.csv").write_text("episode,timesteps,total_reward,rms_error,wall_time\n1,50,-10,1,0\n2,100,-9,1,1\n")
     table = markdown_table(spec, tmp_path / "out")
     assert "RT1/ddpg/seed_0: 2 of 6 episodes" in table and "RT1/ddpg/seed_1: 0 of 6 episodes" in table
-    assert "| ddpg | 1 | 2 of 6 (unfinished) | -9.0 | -9.5 |" in table  # no seed has finished: the partial one, as far as it goes
+    assert (
+        "| ddpg | 1 | 2 of 6 (unfinished) | -9.0 | -9.5 |" in table
+    )  # no seed has finished: the partial one, as far as it goes
 
 
 def test_no_ir_against_or_of_a_row_no_seed_has_finished(tmp_path):
     spec = load_spec(write_spec(tmp_path, name="early", episodes=3, seeds="[0]"))
     out = tmp_path / "out"
-    for cfg, rewards in zip(spec.runs(), ([-90, -60], [-90, -30, -30])):  # DDPG 2 of 3 episodes, n = 2 done
+    for cfg, rewards in zip(spec.runs(), ([-90, -60], [-90, -30, -30]), strict=True):  # DDPG 2 of 3 episodes, n = 2 done
         folder = cfg.folder(out)
         folder.mkdir(parents=True)
         (folder / "episodes.csv").write_text("episode,timesteps,total_reward,rms_error,wall_time\n"
                                              + "".join(f"{i + 1},{50 * (i + 1)},{x},1,{i}\n" for i, x in enumerate(rewards)))  # fmt: skip
     (spec.runs()[1].folder(out) / "done.json").write_text("{}")
     table = markdown_table(spec, out)
-    assert "| ddpg | 1 | 2 of 3 (unfinished) | -60.0 | -75.0 | 15.0 | - |" in table and "| mpqdpg-n2 | 1 | 3 | -30.0 | -30.0 | 0.0 | - |" in table
+    assert (
+        "| ddpg | 1 | 2 of 3 (unfinished) | -60.0 | -75.0 | 15.0 | - |" in table
+        and "| mpqdpg-n2 | 1 | 3 | -30.0 | -30.0 | 0.0 | - |" in table
+    )
     assert report(spec, tmp_path / "not-started", tmp_path / "figures").count("0 of 3 episodes") == 2
 
 
@@ -218,7 +229,9 @@ def test_a_seed_still_running_does_not_shorten_the_finished_seeds_row(tmp_path):
     finished, running = (cfg.folder(out) for cfg in spec.runs())
     for folder, rewards in ((finished, [-60, -50, -40, -30, -20, -10]), (running, [-1000, -1000])):
         folder.mkdir(parents=True)
-        (folder / "episodes.csv").write_text(header + "".join(f"{i + 1},{50 * (i + 1)},{r},1,{i}\n" for i, r in enumerate(rewards)))
+        (folder / "episodes.csv").write_text(
+            header + "".join(f"{i + 1},{50 * (i + 1)},{r},1,{i}\n" for i, r in enumerate(rewards))
+        )
     (finished / "done.json").write_text("{}")
     rows, missing = table_rows(spec, out)
     row = rows[("RT1", "ddpg")]
@@ -324,7 +337,14 @@ def test_no_run_starts_after_the_time_limit(tmp_path, capsys):
 def test_time_limit_durations_on_the_command_line(tmp_path, capsys):
     from sb3_mpqdpg.experiments.__main__ import main, parse_duration
 
-    assert [parse_duration(t) for t in ("5400", "5400s", "90m", "1.5h", "2h30m", "1h1m1s")] == [5400, 5400, 5400, 5400, 9000, 3661]
+    assert [parse_duration(t) for t in ("5400", "5400s", "90m", "1.5h", "2h30m", "1h1m1s")] == [
+        5400,
+        5400,
+        5400,
+        5400,
+        9000,
+        3661,
+    ]
     for bad in ("", "1d", "-5", "h", "90 minutes"):
         with pytest.raises(ValueError, match="--time-limit"):
             parse_duration(bad)
@@ -422,11 +442,20 @@ def test_a_failing_run_does_not_stop_the_others_and_is_named_at_the_end(tmp_path
         ("name: x\nepisodes: 1\nseeds: [0]\ntrajectories: [RT3]\nvariants: {}\n", "RT3"),
         ("name: x\nepisodes: 0\nseeds: [0]\ntrajectories: [RT1]\nvariants: {}\n", "episodes"),
         ("name: x\nepisodes: true\nseeds: [0]\ntrajectories: [RT1]\nvariants: {}\n", "episodes must be an integer"),
-        ("name: x\nepisodes: 1\nseeds: [0]\ntrajectories: [RT1]\nvariants: {a: {algo: sac, conf: zoo_configs/td3.yml}}\n", "algo"),
+        (
+            "name: x\nepisodes: 1\nseeds: [0]\ntrajectories: [RT1]\nvariants: {a: {algo: sac, conf: zoo_configs/td3.yml}}\n",
+            "algo",
+        ),
         ("name: x\nepisodes: 1\nseeds: [0]\ntrajectories: [RT1]\nvariants: {a: {algo: td3, conf: nope.yml}}\n", "nope.yml"),
         ("name: x\nepisodes: 1\nseeds: [0]\ntrajectories: [RT1]\n", "missing"),
-        ("name: x\nepisodes: 1\nseeds: [0]\ntrajectories: [RT1]\nvariants: {a: {algo: td3, conf: zoo_configs/td3.yml, episodes: 0}}\n", "'a': episodes"),
-        ("name: x\nepisodes: 1\nseeds: [0]\ntrajectories: [RT1]\nbaseline: b\nvariants: {a: {algo: td3, conf: zoo_configs/td3.yml}}\n", "baseline"),
+        (
+            "name: x\nepisodes: 1\nseeds: [0]\ntrajectories: [RT1]\nvariants: {a: {algo: td3, conf: zoo_configs/td3.yml, episodes: 0}}\n",
+            "'a': episodes",
+        ),
+        (
+            "name: x\nepisodes: 1\nseeds: [0]\ntrajectories: [RT1]\nbaseline: b\nvariants: {a: {algo: td3, conf: zoo_configs/td3.yml}}\n",
+            "baseline",
+        ),
     ],
 )
 def test_bad_specs(tmp_path, text, message):
@@ -575,8 +604,10 @@ def test_the_best_agent_exports_loads_and_replays(tmp_path, capsys):
     assert f"replaying {baseline}" in capsys.readouterr().out
     demo.main(["--replay", "--exp-id", "2", "--agents", str(agents), "--out", str(tmp_path / "demo")])
     assert f"replaying {kept} (agent kept beside the published one, experiment id 2)" in capsys.readouterr().out  # on request
-    with pytest.raises(SystemExit, match="no kept ddpg_paper agent .* experiment id 2"):
-        demo.main(["--replay", "--algo", "ddpg_paper", "--exp-id", "2", "--agents", str(agents), "--out", str(tmp_path / "demo")])
+    with pytest.raises(SystemExit, match=r"no kept ddpg_paper agent .* experiment id 2"):
+        demo.main(
+            ["--replay", "--algo", "ddpg_paper", "--exp-id", "2", "--agents", str(agents), "--out", str(tmp_path / "demo")]
+        )
 
 
 def test_trend_ratio_reads_flat_improving_and_worse_curves():
@@ -600,9 +631,16 @@ def test_only_selects_runs_by_name(tmp_path):
     picked = select_runs(spec, ["RT2/mpqdpg-n?/seed_0"])
     assert [r.name for r in picked] == [f"RT2/mpqdpg-n{n}/seed_0" for n in (2, 4, 3, 5, 6)]  # the spec's order
     assert [r.name for r in select_runs(spec, ["RT1/mpqdpg-n2-random/*", "RT2/ddpg/seed_2"])] == [  # the patterns' order
-        "RT1/mpqdpg-n2-random/seed_0", "RT1/mpqdpg-n2-random/seed_1", "RT1/mpqdpg-n2-random/seed_2", "RT2/ddpg/seed_2"]
+        "RT1/mpqdpg-n2-random/seed_0",
+        "RT1/mpqdpg-n2-random/seed_1",
+        "RT1/mpqdpg-n2-random/seed_2",
+        "RT2/ddpg/seed_2",
+    ]
     assert [r.name for r in select_runs(spec, ["RT2/ddpg/seed_2", "RT2/ddpg/*"])] == [  # each run once, with its first
-        "RT2/ddpg/seed_2", "RT2/ddpg/seed_0", "RT2/ddpg/seed_1"]
+        "RT2/ddpg/seed_2",
+        "RT2/ddpg/seed_0",
+        "RT2/ddpg/seed_1",
+    ]
     with pytest.raises(ValueError, match="matches none"):
         select_runs(spec, ["RT3/*"])
 
@@ -620,7 +658,7 @@ def test_policy_only_save_is_smaller_replays_the_same_and_leaves_the_model_as_it
     model.save(tmp_path / "full.zip")
     assert (tmp_path / "policy.zip").stat().st_size < 0.6 * (tmp_path / "full.zip").stat().st_size
     after = [s for opt in model.policy.actor_optimizers for s in opt.state.values()]
-    assert len(after) == len(moments) and all(th.equal(a[k], b[k]) for a, b in zip(after, moments) for k in b)
+    assert len(after) == len(moments) and all(th.equal(a[k], b[k]) for a, b in zip(after, moments, strict=True) for k in b)
     obs = np.random.default_rng(0).uniform(-5, 5, size=(16, model.observation_space.shape[0])).astype(np.float32)
     loaded = MPQDPG.load(tmp_path / "policy.zip", device="cpu")
     np.testing.assert_array_equal(loaded.predict(obs, deterministic=True)[0], model.predict(obs, deterministic=True)[0])
@@ -651,7 +689,11 @@ def test_snapshots_are_kept_every_k_episodes_and_retaken_after_a_resume(tmp_path
     run_spec(load_spec(path), out, executor="serial")  # extended from the checkpoint of episode 4
     assert sorted(p.name for p in snapshots.iterdir()) == ["episode_00002.zip", "episode_00004.zip", "episode_00006.zip"]
     table = diagnostics.over_training(cfg.folder(out), samples=10)
-    assert "### RT1 / ddpg / seed 0" in table and [line.split(" |")[0] for line in table.splitlines()[-3:]] == ["| 2", "| 4", "| 6"]
+    assert "### RT1 / ddpg / seed 0" in table and [line.split(" |")[0] for line in table.splitlines()[-3:]] == [
+        "| 2",
+        "| 4",
+        "| 6",
+    ]
     bare = tmp_path / "bare"
     bare.mkdir()
     (bare / "config.json").write_bytes((cfg.folder(out) / "config.json").read_bytes())
@@ -689,7 +731,7 @@ def test_what_git_keeps_of_a_results_folder_rebuilds_the_report_and_resumes_noth
                      (1, ["best_eval.npz", "checkpoint/state.json", "config.json", "episodes.csv", "eval.csv"]))
                     for name in names]  # fmt: skip
     assert report(spec, cloned, tmp_path / "figures") == report(spec, out, tmp_path / "figures")
-    with pytest.raises(ValueError, match="scored best .* is not here: export on the machine that trained it"):
+    with pytest.raises(ValueError, match=r"scored best .* is not here: export on the machine that trained it"):
         export_agent(spec, cloned, "ddpg", "RT1", tmp_path / "agents")
 
     rows = {cfg.name: read_rows(cfg.folder(cloned) / "episodes.csv") for cfg in spec.runs()}
@@ -854,7 +896,9 @@ def test_a_run_whose_checkpoint_a_clone_lacks_is_rebuilt_from_episode_0_and_goes
 def test_a_rebuild_that_writes_other_rows_than_the_kept_ones_stops_and_says_where(tmp_path):
     from sb3_mpqdpg.experiments import RebuildMismatchError, run_one
 
-    (cfg,) = load_spec(write_spec(tmp_path, name="tampered", episodes=4, seeds="[0]", extra_variant=False, checkpoint_every=2)).runs()
+    (cfg,) = load_spec(
+        write_spec(tmp_path, name="tampered", episodes=4, seeds="[0]", extra_variant=False, checkpoint_every=2)
+    ).runs()
     out = tmp_path / "out"
     run_one(cfg, out)
     folder = cfg.folder(out)
@@ -866,6 +910,6 @@ def test_a_rebuild_that_writes_other_rows_than_the_kept_ones_stops_and_says_wher
         writer.writeheader()
         writer.writerows(rows)
     longer = load_spec(write_spec(tmp_path, name="tampered", episodes=6, seeds="[0]", extra_variant=False, checkpoint_every=2))
-    with pytest.raises(RebuildMismatchError, match="episode 2 of episodes.csv"):
+    with pytest.raises(RebuildMismatchError, match=r"episode 2 of episodes\.csv"):
         run_one(longer.runs()[0], out, deadline=time.time(), rebuild=True)
     assert read_rows(folder / "episodes.csv") == rows and not (folder / "checkpoint" / "model.zip").exists()

@@ -52,15 +52,17 @@ def independent_mpq(model, data, gamma_l):
     s, a, s1 = (t.double().numpy() for t in (data.observations, data.actions, data.next_observations))
     r, d = data.rewards.double().numpy()[:, 0], data.dones.double().numpy()[:, 0]
     B = len(r)
-    q = np.array([[np_critic(critics[j], s[l], a[l]) for l in range(B)] for j in range(m)])
-    next_a = [[np_actor(actors[i], s1[l]) for l in range(B)] for i in range(n)]
-    next_q = np.array([[[np_critic(critics[j], s1[l], next_a[i][l]) for l in range(B)] for i in range(n)] for j in range(m)])
+    q = np.array([[np_critic(critics[j], s[k], a[k]) for k in range(B)] for j in range(m)])
+    next_a = [[np_actor(actors[i], s1[k]) for k in range(B)] for i in range(n)]
+    next_q = np.array([[[np_critic(critics[j], s1[k], next_a[i][k]) for k in range(B)] for i in range(n)] for j in range(m)])
     prev = model.last_actor_index
-    eabe = np.array([np.mean([abs(q[j, l] - r[l] - gamma_l[l] * (1 - d[l]) * next_q[j, prev, l]) for l in range(B)]) for j in range(m)])
+    eabe = np.array(
+        [np.mean([abs(q[j, k] - r[k] - gamma_l[k] * (1 - d[k]) * next_q[j, prev, k]) for k in range(B)]) for j in range(m)]
+    )
     c = int(np.argmax(eabe))
-    best = np.array([int(np.argmax(next_q[c, :, l])) for l in range(B)])
+    best = np.array([int(np.argmax(next_q[c, :, k])) for k in range(B)])
     target = np.array(
-        [r[l] + gamma_l[l] * (1 - d[l]) / (m - 1) * sum(next_q[j, best[l], l] for j in range(m) if j != c) for l in range(B)]
+        [r[k] + gamma_l[k] * (1 - d[k]) / (m - 1) * sum(next_q[j, best[k], k] for j in range(m) if j != c) for k in range(B)]
     )
     return q, eabe, c, best, target
 
@@ -169,7 +171,7 @@ def test_each_member_has_its_own_optimizer():
     model = make(n=3, m=2)
     optimizers = model.policy.actor_optimizers + model.policy.critic_optimizers
     assert len(optimizers) == 5 and len({id(o) for o in optimizers}) == 5
-    for member, optimizer in zip([*model.actor.members, *model.critic.members], optimizers):
+    for member, optimizer in zip([*model.actor.members, *model.critic.members], optimizers, strict=True):
         assert {id(p) for g in optimizer.param_groups for p in g["params"]} == {id(p) for p in member.parameters()}
     assert all(g["weight_decay"] == 1e-2 for o in model.policy.critic_optimizers for g in o.param_groups)
     assert all(g["weight_decay"] == 0 for o in model.policy.actor_optimizers for g in o.param_groups)
@@ -241,7 +243,7 @@ def test_save_load_round_trip_and_continue(tmp_path):
     np.testing.assert_array_equal(loaded.predict(obs, deterministic=True)[0], expected)
     assert loaded.last_actor_index == model.last_actor_index
     np.testing.assert_array_equal(loaded.critic_selection_counts, model.critic_selection_counts)
-    for a, b in zip(model.policy.critic_optimizers, loaded.policy.critic_optimizers):
+    for a, b in zip(model.policy.critic_optimizers, loaded.policy.critic_optimizers, strict=True):
         sa, sb = a.state_dict()["state"], b.state_dict()["state"]
         assert all(th.equal(sa[k]["exp_avg"], sb[k]["exp_avg"]) for k in sa)
     loaded.set_env(make_vec_env("Pendulum-v1", n_envs=1, seed=1))
@@ -307,7 +309,9 @@ def test_n_step_returns_use_the_buffers_discounts():
 
 
 def test_noise_off_and_lr_schedules():
-    model = make(env="Pendulum-v1", action_noise=None, learning_rate=lambda p: 1e-3 * p, actor_learning_rate=lambda p: 1e-4 * (1 + p))
+    model = make(
+        env="Pendulum-v1", action_noise=None, learning_rate=lambda p: 1e-3 * p, actor_learning_rate=lambda p: 1e-4 * (1 + p)
+    )
     assert model.action_noise is None
     model.learn(100)
     lr = model.policy.actor_optimizers[0].param_groups[0]["lr"]
@@ -327,7 +331,9 @@ def test_smoke_learn_on_remus_tracking_with_tensorboard(tmp_path):
     tags = set(events.Tags()["scalars"])
     expected = {"train/critic_loss", "train/actor_loss", "train/q_mean", "train/eabe_max", "train/eabe_mean",
                 "train/critic_index", "train/actor_index", "rollout/ep_rew_mean", "train/learning_rate",
-                "train/actor_learning_rate", "train/n_updates", "train/actor_saturation"} | {f"train/eabe_{j}" for j in range(3)} | {f"train/actor_{i}_saturation" for i in range(2)} | {f"train/critic_{j}_selected" for j in range(3)}  # fmt: skip
+                "train/actor_learning_rate", "train/n_updates", "train/actor_saturation"}  # fmt: skip
+    expected |= {f"train/eabe_{j}" for j in range(3)} | {f"train/critic_{j}_selected" for j in range(3)}
+    expected |= {f"train/actor_{i}_saturation" for i in range(2)}
     assert expected <= tags, expected - tags
     selected = [events.Scalars(f"train/critic_{j}_selected")[-1].value for j in range(3)]
     assert sum(selected) == pytest.approx(1.0)

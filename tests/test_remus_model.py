@@ -29,7 +29,7 @@ def appendix_a_step(eta, phi, tau, Ts):
     Xuu, Xud = -1.62, -0.93
     Yvv, Yrr, Yuv, Yvd, Yrd, Yur, Yuud = -1310.0, 0.632, -28.6, -35.5, 1.93, 6.15, 9.64
     Nvv, Nrr, Nuv, Nvd, Nrd, Nur, Nuud = -3.18, -94.0, 10.62, 1.93, -4.88, -3.93, -6.15
-    x, y, psi = eta
+    _x, _y, psi = eta
     u, v, r = phi
     M = np.array([[m - Xud, 0, 0], [0, m - Yvd, -Yrd], [0, -Nvd, Izz - Nrd]])
     c1 = -m * v + Yvd * v + Yrd * r

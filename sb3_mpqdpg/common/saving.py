@@ -32,5 +32,5 @@ def save_policy_only(model: BaseAlgorithm, path: str | Path) -> None:
             opt.state = defaultdict(dict)
         model.save(path)
     finally:
-        for opt, state in zip(optimizers, states):
+        for opt, state in zip(optimizers, states, strict=True):
             opt.state = state

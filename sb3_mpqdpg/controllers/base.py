@@ -103,7 +103,7 @@ class TrackingController:
         compensation), the desired speed ``|v_cmd|`` and the reference's course rate (curvature
         feed-forward, ``(v_d x a_d) / |v_d|^2``).
         """
-        x, y, psi, u, v, r = state
+        x, y, _psi, u, v, _r = state
         d, vd, ad = self.reference(t)
         e = np.array([x, y]) - d
         v_cmd = vd - k_pos * e / math.sqrt(1.0 + (k_pos * float(np.hypot(*e)) / v_corr_max) ** 2)

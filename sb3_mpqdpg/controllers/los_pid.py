@@ -46,7 +46,7 @@ class LOSPID(TrackingController):
         self.k_u, self.u_min, self.u_max = k_u, u_min, u_max
 
     def control(self, t: float, state: np.ndarray) -> np.ndarray:
-        x, y, psi, u, v, r = state
+        _x, _y, psi, u, _v, r = state
         psi_d, speed_cmd, r_ff = self.guidance(t, state, self.k_pos, self.v_corr_max)
         r_cmd = r_ff + self.k_psi * wrap_angle(psi_d - psi)
         delta = -self.rudder_ff / max(u, self.u_min) * r_cmd - self.k_r * (r_cmd - r)

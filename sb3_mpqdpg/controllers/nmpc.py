@@ -76,7 +76,9 @@ class NMPC(TrackingController):
     def reset(self) -> None:
         self._guess: tuple[np.ndarray, np.ndarray] | None = None
 
-    def _rollout(self, state: np.ndarray, us: np.ndarray | None, t: float, ref: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
+    def _rollout(
+        self, state: np.ndarray, us: np.ndarray | None, t: float, ref: np.ndarray
+    ) -> tuple[float, np.ndarray, np.ndarray]:
         """Simulate the horizon with inputs ``us`` (or the LOS-PID law if None): cost, states, inputs."""
         e, N = self.env, self.horizon
         k = e.coefficients._scalar_constants

@@ -92,7 +92,7 @@ class PIDNN(TrackingController):
         self.surge.reset()
 
     def control(self, t: float, state: np.ndarray) -> np.ndarray:
-        x, y, psi, u, v, r = state
+        _x, _y, psi, u, _v, _r = state
         psi_d, speed_cmd, r_ff = self.guidance(t, state, self.k_pos, self.v_corr_max)
         v_psi = self.heading.step(wrap_angle(psi_d - psi))
         delta = -self.rudder_ff / max(u, self.u_min) * r_ff - v_psi
@@ -153,7 +153,9 @@ def _pso(env) -> np.ndarray:
         with _quiet_pyswarms():
             from pyswarms.single import GlobalBestPSO  # its modules set logging up on import
 
-            optimizer = GlobalBestPSO(n_particles=12, dimensions=6, options={"c1": 1.5, "c2": 1.5, "w": 0.7}, bounds=PSO_BOUNDS)
+            optimizer = GlobalBestPSO(
+                n_particles=12, dimensions=6, options={"c1": 1.5, "c2": 1.5, "w": 0.7}, bounds=PSO_BOUNDS
+            )
             _, best = optimizer.optimize(cost, iters=12, verbose=False)
     finally:
         np.random.set_state(state)

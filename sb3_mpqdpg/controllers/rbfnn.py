@@ -63,7 +63,7 @@ class RBFNN(TrackingController):
         self.surge_net.weights[:] = 0.0
 
     def control(self, t: float, state: np.ndarray) -> np.ndarray:
-        x, y, psi, u, v, r = state
+        _x, _y, psi, u, _v, r = state
         Ts = self.env.Ts
         psi_d, speed_cmd, r_ff = self.guidance(t, state, self.k_pos, self.v_corr_max)
         e_psi = wrap_angle(psi_d - psi)

@@ -50,7 +50,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--out", default=None, help="results folder (default results/<name> beside the spec)")
     parser.add_argument("--address", default=None, help="address of an existing Ray cluster ('auto' to find it)")
     parser.add_argument("--num-cpus", type=int, default=None, help="runs at once on this machine (default: cores)")
-    parser.add_argument("--executor", choices=["ray", "serial"], default="ray", help="'serial': no Ray, one run after the other")
+    parser.add_argument(
+        "--executor", choices=["ray", "serial"], default="ray", help="'serial': no Ray, one run after the other"
+    )
     parser.add_argument("--figures", default=None, help="where report writes its figures (default OUT/figures)")
     parser.add_argument("--only", action="append", default=None, metavar="PATTERN",
                         help="run: only the runs named like PATTERN (TRAJECTORY/VARIANT/seed_K, shell wildcards; repeatable: "

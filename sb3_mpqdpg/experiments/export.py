@@ -49,7 +49,12 @@ def find_agents(to: str | Path, env_id: str | None = None, exp_id: int | None = 
     found = []
     for folder in sorted(Path(to).glob("*/*_*")):
         env, _, exp = folder.name.rpartition("_")
-        if not exp.isdigit() or env_id not in (None, env) or exp_id not in (None, int(exp)) or algo not in (None, folder.parent.name):
+        if (
+            not exp.isdigit()
+            or env_id not in (None, env)
+            or exp_id not in (None, int(exp))
+            or algo not in (None, folder.parent.name)
+        ):
             continue
         zip_path = agent_folder(to, folder.parent.name, env, int(exp)) / f"{env}.zip"
         if zip_path.exists():

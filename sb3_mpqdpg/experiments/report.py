@@ -131,14 +131,16 @@ def table_rows(spec: Spec, out: Path) -> tuple[dict[tuple[str, str], Row], list[
     rows, missing = {}, []
     for key, cfgs in groups.items():
         series = [read_rewards(cfg.folder(out))[: cfg.episodes] for cfg in cfgs]  # a run may have gone on under a longer spec
-        complete = [len(s) == cfg.episodes for s, cfg in zip(series, cfgs)]
-        for s, cfg, full in zip(series, cfgs, complete):
+        complete = [len(s) == cfg.episodes for s, cfg in zip(series, cfgs, strict=True)]
+        for s, cfg, full in zip(series, cfgs, complete, strict=True):
             # a run with all the spec's rows is finished here, done.json or not (a longer spec carrying it on
             # deletes it; a crash after the last checkpoint leaves none): as the runs table reads it
             if not full:
                 left_out = " (not in the table)" if any(complete) and len(s) else ""
                 missing.append(f"{cfg.name}: {len(s)} of {cfg.episodes} episodes{left_out}")
-        kept = [(s, cfg.seed) for s, cfg, full in zip(series, cfgs, complete) if (full if any(complete) else len(s))]
+        kept = [
+            (s, cfg.seed) for s, cfg, full in zip(series, cfgs, complete, strict=True) if (full if any(complete) else len(s))
+        ]
         if not kept:
             continue
         n = min(len(s) for s, _ in kept)
@@ -291,7 +293,9 @@ def runs_table(spec: Spec, out: Path) -> str:
         wall = float(rows[-1]["wall_time"])
         resumes = resumes_within(cfg, out)
         finished = "yes" if len(rows) == cfg.episodes else "no"
-        lines.append(f"| {cfg.name} | {len(rows)} | {finished} | {wall:.0f} | {wall / len(rows):.2f} | {resumes} | {_best_eval_text(cfg, out)} |")
+        lines.append(
+            f"| {cfg.name} | {len(rows)} | {finished} | {wall:.0f} | {wall / len(rows):.2f} | {resumes} | {_best_eval_text(cfg, out)} |"
+        )
     return "\n".join(lines) + "\n"
 
 
@@ -388,10 +392,22 @@ def figures(spec: Spec, out: Path, folder: Path) -> list[Path]:
                     ax.plot(np.arange(1, row.episodes + 1), _cost(row.per_seed[0]), color=f"C{i}", lw=0.8, label=variant)
                 else:
                     x = np.arange(1, row.episodes + 1)[k - 1 :]
-                    ax.plot(x, _cost(_smooth(row.R, k)), color=f"C{i}", label=f"{variant} ({row.seeds} seed{'s' if row.seeds != 1 else ''})")
-                    ax.fill_between(x, _cost(_smooth(row.per_seed.min(0), k)), _cost(_smooth(row.per_seed.max(0), k)), color=f"C{i}", alpha=0.15)
-            ax.set(xlabel="episode", ylabel="cost = -total reward (log)", yscale="log",
-                   title=f"{trajectory}: " + ("one learning trial (seed of the first run)" if per_trial else f"average total reward, {k}-episode moving mean, min-max over seeds"))  # fmt: skip
+                    ax.plot(
+                        x,
+                        _cost(_smooth(row.R, k)),
+                        color=f"C{i}",
+                        label=f"{variant} ({row.seeds} seed{'s' if row.seeds != 1 else ''})",
+                    )
+                    ax.fill_between(
+                        x,
+                        _cost(_smooth(row.per_seed.min(0), k)),
+                        _cost(_smooth(row.per_seed.max(0), k)),
+                        color=f"C{i}",
+                        alpha=0.15,
+                    )
+            what = "one learning trial (seed of the first run)" if per_trial else (
+                f"average total reward, {k}-episode moving mean, min-max over seeds")  # fmt: skip
+            ax.set(xlabel="episode", ylabel="cost = -total reward (log)", yscale="log", title=f"{trajectory}: {what}")
             _finish(fig, ax, folder / f"{name}_{trajectory}.png", written)
         # Fig. 7: EABE against random critic selection
         pairs = [(v, e) for v in mine for e in mine
@@ -404,7 +420,9 @@ def figures(spec: Spec, out: Path, folder: Path) -> list[Path]:
             for i, (rand, eabe) in enumerate(pairs):
                 for j, variant in enumerate((eabe, rand)):
                     row = mine[variant]
-                    ax.plot(np.arange(1, row.episodes + 1)[k - 1 :], _cost(_smooth(row.R, k)), color=f"C{2 * i + j}", label=variant)
+                    ax.plot(
+                        np.arange(1, row.episodes + 1)[k - 1 :], _cost(_smooth(row.R, k)), color=f"C{2 * i + j}", label=variant
+                    )
             ax.set(xlabel="episode", ylabel="cost = -average total reward (log)", yscale="log",
                    title=f"{trajectory}: EABE against random critic selection")  # fmt: skip
             _finish(fig, ax, folder / f"fig7_ablation_{trajectory}.png", written)
@@ -418,7 +436,15 @@ def figures(spec: Spec, out: Path, folder: Path) -> list[Path]:
             label = variant  # on the variant's first seed with evaluations (seed 0 may not have run yet)
             for _, (episodes, rewards) in evals:
                 if len(episodes):
-                    ax_e.plot(episodes, _cost(rewards), color=f"C{i}", lw=0.8, alpha=0.8, marker="." if len(episodes) == 1 else None, label=label)
+                    ax_e.plot(
+                        episodes,
+                        _cost(rewards),
+                        color=f"C{i}",
+                        lw=0.8,
+                        alpha=0.8,
+                        marker="." if len(episodes) == 1 else None,
+                        label=label,
+                    )
                     label = None
             found = [(cfg, best) for cfg, curve in evals if (best := _best(*curve)) is not None]
             found = max(found, key=lambda item: item[1][0], default=None)  # the variant's best run (first of equals)
@@ -427,7 +453,14 @@ def figures(spec: Spec, out: Path, folder: Path) -> list[Path]:
                 path = read_best_eval(best_cfg.folder(out))
                 text = f"{variant} (eval reward {reward:.0f}, episode {episode})"
                 if path is None or int(path["episode"]) != episode:  # best_eval.npz keeps the run's best path only
-                    ax8.plot([], [], color=f"C{i}", lw=1.2, ls=":", label=f"{text}: path not kept (the run went on past {best_cfg.episodes})")
+                    ax8.plot(
+                        [],
+                        [],
+                        color=f"C{i}",
+                        lw=1.2,
+                        ls=":",
+                        label=f"{text}: path not kept (the run went on past {best_cfg.episodes})",
+                    )
                 else:
                     if not drew_reference:
                         ax8.plot(path["reference"][:, 0], path["reference"][:, 1], "k--", lw=1.2, label="reference")

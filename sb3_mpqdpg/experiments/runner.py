@@ -311,7 +311,7 @@ def _summary(cfg: RunConfig, state: dict, timesteps: int, wall_time: float, **ex
             "resumes": state["resumes"], **extra}  # fmt: skip
 
 
-def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild: bool = False) -> dict[str, Any]:
+def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild: bool = False) -> dict[str, Any]:  # noqa: C901 (a run's life, top to bottom)
     import gymnasium as gym
     import torch as th
     from stable_baselines3.common.callbacks import BaseCallback
@@ -330,7 +330,11 @@ def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild:
     ckpt = folder / "checkpoint"
     _recover_checkpoint(ckpt)
     state_file = ckpt / "state.json"
-    state = json.loads(state_file.read_text()) if state_file.exists() else {"episodes": 0, "wall_time": 0.0, "resumes": 0, "resumed_at": []}
+    state = (
+        json.loads(state_file.read_text())
+        if state_file.exists()
+        else {"episodes": 0, "wall_time": 0.0, "resumes": 0, "resumed_at": []}
+    )
     missing = [name for name in CHECKPOINT_FILES if not (ckpt / name).exists()]
     if state["episodes"] > 0 and missing:  # a clone of the results without the large files: keep its rows
         if rebuild:
@@ -339,7 +343,8 @@ def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild:
             f"{cfg.name}: checkpoint/state.json is at episode {state['episodes']} but checkpoint/{' and '.join(missing)} "
             f"is missing (git keeps a run's CSVs, not its model: docs/experiments.md); bring the checkpoint from the "
             f"machine that trained the run, or rebuild it (run --rebuild-checkpoints: trained again from episode 0 "
-            f"beside the rows kept, checked against them)")
+            f"beside the rows kept, checked against them)"
+        )
     shutil.rmtree(folder / REBUILD_FOLDER, ignore_errors=True)  # a rebuild swapped in just before a crash
     done_file.unlink(missing_ok=True)  # the spec may ask for more episodes: go on from the final checkpoint
     _truncate_csv(folder / "episodes.csv", EPISODE_FIELDS, state["episodes"])
@@ -444,7 +449,9 @@ def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild:
                 self.best = reward
                 first = records[0]
                 self.model.save(folder / "best_model.zip")
-                np.savez(best_file, eval_reward=reward, episode=episode, state=first.state, reference=first.reference, t=first.t)
+                np.savez(
+                    best_file, eval_reward=reward, episode=episode, state=first.state, reference=first.reference, t=first.t
+                )
 
     remaining = cfg.episodes * steps_per_episode - model.num_timesteps
     recorder = Recorder()
@@ -517,7 +524,8 @@ def _check_rebuilt(cfg: RunConfig, folder: Path, shadow: Path, upto: int, target
                     f"{cfg.name}: trained again from episode 0 to rebuild its checkpoint, it wrote {b} for episode "
                     f"{episode} of {name} where the row kept reads {a}: the run does not reproduce on this machine "
                     f"(another kind of CPU, other library versions), so its checkpoint cannot be rebuilt; the kept "
-                    f"rows are as they were, the rebuild in {shadow}")
+                    f"rows are as they were, the rebuild in {shadow}"
+                )
 
 
 def read_rows_upto(path: Path, last_episode: int) -> list[dict[str, str]]:
@@ -560,7 +568,7 @@ def select_runs(spec: Spec, only: list[str] | None = None) -> list[RunConfig]:
     return chosen
 
 
-def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: int | None = None,
+def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: int | None = None,  # noqa: C901 (one pass over the spec's runs)
              executor: str = "ray", only: list[str] | None = None, time_limit: float | None = None,
              rebuild: bool = False) -> list[dict[str, Any]]:  # fmt: skip
     """Run every run of ``spec`` not finished yet: on Ray (local by default, ``address`` for a cluster)
@@ -647,7 +655,7 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
                 collect(cfg, run_one(cfg, out, deadline, rebuild))  # not late: checked above
             except RunLockedError as error:
                 skip(cfg, error)
-            except Exception as error:  # noqa: BLE001  (one run's failure does not end the queue)
+            except Exception as error:  # one run's failure does not end the queue
                 fail(cfg, error)
             finally:
                 stop.set()
@@ -674,7 +682,7 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
                 collect(cfg, ray.get(ref))
             except RunLockedError as error:  # Ray re-raises a task's exception as a subclass of its type
                 skip(cfg, error)
-            except Exception as error:  # noqa: BLE001
+            except Exception as error:
                 fail(cfg, error)
     show(0)
     return finish()

@@ -131,12 +131,12 @@ def _read(path: Path, chain: list[Path]) -> dict[str, Any]:
     base = path.parent / str(raw.pop("extends"))
     if not base.exists():
         raise ValueError(f"spec {path}: extends {base}, which does not exist")
-    if base.resolve() in chain + [path.resolve()]:
+    if base.resolve() in [*chain, path.resolve()]:
         raise ValueError(f"spec {path}: extends {base}, which extends it back")
-    return {**_read(base, chain + [path.resolve()]), **raw}
+    return {**_read(base, [*chain, path.resolve()]), **raw}
 
 
-def load_spec(path: str | Path) -> Spec:
+def load_spec(path: str | Path) -> Spec:  # noqa: C901 (one check per key, each naming it)
     path = Path(path)
     if not path.exists():
         raise ValueError(f"no spec file {path}")
@@ -145,7 +145,9 @@ def load_spec(path: str | Path) -> Spec:
     missing = required - set(raw)
     if missing:
         raise ValueError(f"spec {path}: missing {sorted(missing)}")
-    unknown = set(raw) - required - {"baseline", "checkpoint_every", "eval_every", "eval_episodes", "env_kwargs", "snapshot_every"}
+    unknown = (
+        set(raw) - required - {"baseline", "checkpoint_every", "eval_every", "eval_episodes", "env_kwargs", "snapshot_every"}
+    )
     if unknown:
         raise ValueError(f"spec {path}: unknown keys {sorted(unknown)}")
     spec = Spec(path=path, **raw)

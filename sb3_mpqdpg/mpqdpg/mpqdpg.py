@@ -40,9 +40,7 @@ def ornstein_uhlenbeck_noise(action_dim: int, sigma: float = 0.32, theta: float 
     paper gives no time step; SB3's default ``dt=1e-2`` would make the noise drift over hundreds
     of steps). In the policy's [-1, 1] action space.
     """
-    return OrnsteinUhlenbeckActionNoise(
-        mean=np.zeros(action_dim), sigma=sigma * np.ones(action_dim), theta=theta, dt=dt
-    )
+    return OrnsteinUhlenbeckActionNoise(mean=np.zeros(action_dim), sigma=sigma * np.ones(action_dim), theta=theta, dt=dt)
 
 
 class MPQTarget(NamedTuple):
@@ -280,7 +278,7 @@ class MPQDPG(OffPolicyAlgorithm):
             actor_loss = -self.critic.members[c](obs, policy_actions).mean()
             params = list(actor.parameters())
             grads = th.autograd.grad(actor_loss, params)  # the critic's weight gradients are not needed
-            for param, grad in zip(params, grads):
+            for param, grad in zip(params, grads, strict=True):
                 param.grad = grad
             self.policy.actor_optimizers[a].step()
             self.last_actor_index = a

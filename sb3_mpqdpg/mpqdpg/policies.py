@@ -11,6 +11,7 @@ members' own forward passes.
 
 from __future__ import annotations
 
+import itertools
 import math
 from typing import Any
 
@@ -102,7 +103,7 @@ class ActorNet(nn.Module):
     ):
         super().__init__()
         sizes = [features_dim, *net_arch, action_dim]
-        self.layers = nn.ModuleList(nn.Linear(i, o) for i, o in zip(sizes[:-1], sizes[1:]))
+        self.layers = nn.ModuleList(nn.Linear(i, o) for i, o in itertools.pairwise(sizes))
         self.activation = activation_fn()
         self.action_bounding = check_action_bounding(action_bounding)
         _paper_init(self.layers)
@@ -127,7 +128,7 @@ class CriticNet(nn.Module):
         sizes = [features_dim, *net_arch, 1]
         in_sizes = list(sizes[:-1])
         in_sizes[1] += action_dim
-        self.layers = nn.ModuleList(nn.Linear(i, o) for i, o in zip(in_sizes, sizes[1:]))
+        self.layers = nn.ModuleList(nn.Linear(i, o) for i, o in zip(in_sizes, sizes[1:], strict=True))
         self.activation = activation_fn()
         self.hidden_dim = sizes[1]
         _paper_init(self.layers)
@@ -157,7 +158,7 @@ class _Ensemble(nn.Module):
         """(Re)allocate the stacks and point every member's parameters into them."""
         per_member = [list(member.parameters()) for member in self.members]
         self._stacked: list[th.Tensor] = []
-        for params in zip(*per_member):
+        for params in zip(*per_member, strict=True):
             stacked = th.stack([p.detach() for p in params])
             for e, p in enumerate(params):
                 p.data = stacked[e]
@@ -176,7 +177,7 @@ class _Ensemble(nn.Module):
 
     def stacked(self) -> list[th.Tensor]:
         """The stacked parameters ``[weight_0, bias_0, weight_1, ...]``, each ``[E, ...]`` (no gradient)."""
-        if any(p.data_ptr() != ptr for p, ptr in zip(self._params, self._ptrs)):
+        if any(p.data_ptr() != ptr for p, ptr in zip(self._params, self._ptrs, strict=True)):
             self._bind()  # a member's storage was replaced (deepcopy, load_state_dict(assign=True) ...)
         return self._stacked
 
@@ -311,12 +312,17 @@ class MPQDPGPolicy(BasePolicy):
         self.actor_lr_schedule = actor_lr_schedule
         self._build(lr_schedule, actor_lr_schedule or lr_schedule, actor_arch, critic_arch)
 
-    def _build(self, lr_schedule: Schedule, actor_lr_schedule: Schedule, actor_arch: list[int], critic_arch: list[int]) -> None:
+    def _build(
+        self, lr_schedule: Schedule, actor_lr_schedule: Schedule, actor_arch: list[int], critic_arch: list[int]
+    ) -> None:
         self.features_extractor = self.make_features_extractor()
         features_dim = self.features_extractor.features_dim
         action_dim = get_action_dim(self.action_space)
         self.actor = ActorEnsemble(
-            [ActorNet(features_dim, action_dim, actor_arch, self.activation_fn, self.action_bounding) for _ in range(self.n_actors)]
+            [
+                ActorNet(features_dim, action_dim, actor_arch, self.activation_fn, self.action_bounding)
+                for _ in range(self.n_actors)
+            ]
         )
         self.critic = CriticEnsemble(
             [CriticNet(features_dim, action_dim, critic_arch, self.activation_fn) for _ in range(self.n_critics)]
