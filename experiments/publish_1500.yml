@@ -6,3 +6,7 @@
 #   RT1 ddpg (evaluations), RT1 mpqdpg-n2-random, RT1 mpqdpg-n4, RT2 mpqdpg-n4, RT1 mpqdpg-n3, -n5, -n6, RT2 mpqdpg-n6.
 extends: publish.yml
 episodes: 1500
+# RT2 DDPG seed 2 and RT2 n = 2 seed 1 cannot go on past 1000 (no checkpoint in git; the rebuild does not
+# reproduce on this machine: docs/results.md, "Three runs cannot go on"). Seed 3, from episode 0, gives
+# the issue's three seeds at 1500 to those two rows of the issue's minimum (DDPG, n = 2, n = 4 x RT1, RT2).
+extra_seeds: {RT2/ddpg: [3], RT2/mpqdpg-n2: [3]}

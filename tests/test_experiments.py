@@ -500,9 +500,46 @@ def test_a_spec_that_extends_another_runs_its_runs_further_and_the_first_report_
         load_spec(tmp_path / "orphan.yml")
 
 
+def test_extra_seeds_add_a_seed_to_one_row_and_the_row_holds_it(tmp_path):
+    base = write_spec(tmp_path, name="rows", episodes=3)
+    base.write_text(base.read_text().replace("trajectories: [RT1]", "trajectories: [RT1, RT2]"))
+    (tmp_path / "more.yml").write_text("extends: rows.yml\nextra_seeds: {RT2/mpqdpg-n2: [2]}\n")
+    spec = load_spec(tmp_path / "more.yml")
+    names = [c.name for c in spec.runs()]
+    assert names == [*(c.name for c in load_spec(base).runs()), "RT2/mpqdpg-n2/seed_2"]  # after the row's own seeds
+    out = tmp_path / "out"
+    rewards = {("ddpg", 0): [-90, -60, -60], ("ddpg", 1): [-30, -20, -20], ("mpqdpg-n2", 0): [-90, -30, -30],
+               ("mpqdpg-n2", 1): [-50], ("mpqdpg-n2", 2): [-70, -50, -10]}  # fmt: skip
+    for cfg in spec.runs():
+        folder = cfg.folder(out)
+        folder.mkdir(parents=True)
+        r = rewards[(cfg.variant, cfg.seed)]
+        (folder / "episodes.csv").write_text("episode,timesteps,total_reward,rms_error,wall_time\n"
+                                             + "".join(f"{i + 1},{50 * (i + 1)},{x},1,{i}\n" for i, x in enumerate(r)))  # fmt: skip
+        (folder / "done.json").write_text("{}")
+    rows, missing = table_rows(spec, out)
+    # RT2 n = 2 on seeds 0 and 2: R = [-80, -40, -20], window 2..3, R_av -30; DDPG R_av -40, on seed 0 -60
+    assert rows[("RT2", "mpqdpg-n2")].seed_ids == (0, 2) and rows[("RT1", "mpqdpg-n2")].seed_ids == (0,)
+    assert missing == ["RT1/mpqdpg-n2/seed_1: 1 of 3 episodes (not in the table)",
+                       "RT2/mpqdpg-n2/seed_1: 1 of 3 episodes (not in the table)"]  # fmt: skip
+    text = report(spec, out, tmp_path / "figures")
+    assert text.startswith("# rows: 3 episodes, seeds [0, 1], RT2/mpqdpg-n2 also [2]\n")
+    assert "| mpqdpg-n2 | 2 | 3 | -20.0 | -30.0 | 10.0 | 0.25 (0.50 on seed 0) |" in text
+    assert "| RT2 | mpqdpg-n2 | 2 | -30.0 | -10.0 |" in text  # seed by seed
+    assert load_spec(base).runs() == [c for c in spec.runs() if c.seed != 2]  # the base spec's rows unchanged
+    for extra, message in [("{RT3/ddpg: [2]}", "not one of the spec's rows"), ("{RT2/ddpg: [1]}", "already has"),
+                           ("{RT2/ddpg: [2, 2]}", "twice"), ("{RT2/ddpg: 2}", "list of integer seeds"),
+                           ("[RT2/ddpg]", "must map")]:  # fmt: skip
+        (tmp_path / "bad.yml").write_text(f"extends: rows.yml\nextra_seeds: {extra}\n")
+        with pytest.raises(ValueError, match=message):
+            load_spec(tmp_path / "bad.yml")
+
+
 def test_published_specs_load():
     publish, carried = load_spec(REPO / "experiments" / "publish.yml"), load_spec(REPO / "experiments" / "publish_1500.yml")
     assert carried.name == publish.name and carried.variants == publish.variants and carried.episodes == 1500
+    added = {c.name for c in carried.runs()} - {c.name for c in publish.runs()}
+    assert added == {"RT2/ddpg/seed_3", "RT2/mpqdpg-n2/seed_3"}  # in place of the two that cannot go on
     for name in ("paper.yml", "publish.yml", "pilot.yml", "learns_better.yml"):
         spec = load_spec(REPO / "experiments" / name)
         assert spec.runs()

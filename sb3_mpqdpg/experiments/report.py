@@ -476,7 +476,8 @@ def figures(spec: Spec, out: Path, folder: Path) -> list[Path]:
 
 
 def report(spec: Spec, out: Path, figures_folder: Path | None = None) -> str:
-    text = f"# {spec.name}: {spec.episodes} episodes, seeds {spec.seeds}\n\n" + markdown_table(spec, out)
+    extra = "".join(f", {row} also {seeds}" for row, seeds in spec.extra_seeds.items())
+    text = f"# {spec.name}: {spec.episodes} episodes, seeds {spec.seeds}{extra}\n\n" + markdown_table(spec, out)
     text += "\n" + flattening_table(spec, out)
     text += "\n" + progress_table(spec, out)
     text += "\n" + seeds_table(spec, out)

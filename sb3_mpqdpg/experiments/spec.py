@@ -31,6 +31,13 @@ only what differs: its keys replace the other's, whole (``variants`` included). 
 ``episodes`` carries every run of a finished spec further while the first spec's report still reads
 its own episodes (``experiments/publish_1500.yml``: ``publish.yml`` to the paper's 1500 episodes).
 
+``extra_seeds`` adds seeds to single rows, each named ``<trajectory>/<variant>``::
+
+    extra_seeds: {RT2/ddpg: [3]}   # RT2's DDPG row runs seed 3 besides the spec's seeds
+
+so an extending spec can give a row a seed in place of one that cannot go on, without restating the
+variants (nor adding the seed to the variant's other trajectory).
+
 Hyper-parameters come from the zoo config named by ``conf`` (relative paths are taken from the
 repository root, then from the spec's folder); ``hyperparams`` holds only what makes the variant
 (n, the critic selection rule), nothing copied.
@@ -94,13 +101,14 @@ class Spec:
     eval_episodes: int = 3
     snapshot_every: int = 0
     env_kwargs: dict[str, Any] = field(default_factory=dict)
+    extra_seeds: dict[str, list[int]] = field(default_factory=dict)  # "<trajectory>/<variant>": seeds added to that row
     path: Path | None = None
 
     def runs(self) -> list[RunConfig]:
         out = []
         for variant, v in self.variants.items():
             for trajectory in v.get("trajectories", self.trajectories):
-                for seed in v.get("seeds", self.seeds):
+                for seed in [*v.get("seeds", self.seeds), *self.extra_seeds.get(f"{trajectory}/{variant}", [])]:
                     out.append(RunConfig(self.name, variant, v["algo"], self._conf(v["conf"]), dict(v.get("hyperparams", {})),
                                          trajectory, int(seed), int(v.get("episodes", self.episodes)), self.checkpoint_every, self.eval_every,
                                          self.eval_episodes, {**self.env_kwargs, **v.get("env_kwargs", {})},
@@ -145,9 +153,8 @@ def load_spec(path: str | Path) -> Spec:  # noqa: C901 (one check per key, each 
     missing = required - set(raw)
     if missing:
         raise ValueError(f"spec {path}: missing {sorted(missing)}")
-    unknown = (
-        set(raw) - required - {"baseline", "checkpoint_every", "eval_every", "eval_episodes", "env_kwargs", "snapshot_every"}
-    )
+    optional = {"baseline", "checkpoint_every", "eval_every", "eval_episodes", "env_kwargs", "snapshot_every", "extra_seeds"}
+    unknown = set(raw) - required - optional
     if unknown:
         raise ValueError(f"spec {path}: unknown keys {sorted(unknown)}")
     spec = Spec(path=path, **raw)
@@ -176,4 +183,24 @@ def load_spec(path: str | Path) -> Spec:  # noqa: C901 (one check per key, each 
             raise ValueError(f"spec {path}: variant {name!r}: reward_scale must be a positive number, got {scale!r}")
     if spec.baseline is not None and spec.baseline not in spec.variants:
         raise ValueError(f"spec {path}: baseline {spec.baseline!r} is not a variant")
+    _check_extra_seeds(spec, path)
     return spec
+
+
+def _check_extra_seeds(spec: Spec, path: Path) -> None:
+    """``extra_seeds`` names rows the spec has, each with new integer seeds."""
+    if not isinstance(spec.extra_seeds, dict):
+        raise ValueError(f"spec {path}: extra_seeds must map '<trajectory>/<variant>' to a list of seeds")
+    rows = {
+        f"{t}/{name}": list(v.get("seeds", spec.seeds))
+        for name, v in spec.variants.items()
+        for t in v.get("trajectories", spec.trajectories)
+    }
+    for row, seeds in spec.extra_seeds.items():
+        if row not in rows:
+            raise ValueError(f"spec {path}: extra_seeds names {row!r}, not one of the spec's rows {sorted(rows)}")
+        if not (isinstance(seeds, list) and seeds and all(_is_count(k, 0) for k in seeds)):
+            raise ValueError(f"spec {path}: extra_seeds[{row!r}] must be a list of integer seeds >= 0, got {seeds!r}")
+        twice = sorted({k for k in seeds if k in rows[row] or seeds.count(k) > 1})
+        if twice:
+            raise ValueError(f"spec {path}: extra_seeds[{row!r}] names seeds {twice} twice or that the row already has")
