@@ -362,7 +362,8 @@ def _finish(fig, ax, path: Path, written: list[Path], legend_size: int = 8) -> N
     import matplotlib.pyplot as plt
 
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=legend_size)
+    if ax.get_legend_handles_labels()[0]:  # a figure with nothing to show yet (no evaluation kept, say) has no legend
+        ax.legend(fontsize=legend_size)
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
