@@ -154,11 +154,8 @@ def test_progress_table_holds_the_median_cost_per_block_of_episodes(tmp_path):
     assert "| ddpg | training | 950 | 750 | 550 |" in text and "| ddpg | evaluation | 900 | 500 | 200 |" in text
 
 
-def test_ir_is_also_given_on_the_seeds_both_rows_hold(tmp_path):
-    spec = load_spec(write_spec(tmp_path, name="paired", episodes=3))
-    out = tmp_path / "out"
-    rewards = {("ddpg", 0): [-90, -60, -60], ("ddpg", 1): [-30, -20, -20], ("mpqdpg-n2", 0): [-90, -30, -30],
-               ("mpqdpg-n2", 1): [-50]}  # fmt: skip
+def write_training_totals(spec, out, rewards):
+    """Each run's episodes.csv with ``rewards[(variant, seed)]`` as its totals, and a done.json."""
     for cfg in spec.runs():
         folder = cfg.folder(out)
         folder.mkdir(parents=True)
@@ -166,6 +163,14 @@ def test_ir_is_also_given_on_the_seeds_both_rows_hold(tmp_path):
         (folder / "episodes.csv").write_text("episode,timesteps,total_reward,rms_error,wall_time\n"
                                              + "".join(f"{i + 1},{50 * (i + 1)},{x},1,{i}\n" for i, x in enumerate(r)))  # fmt: skip
         (folder / "done.json").write_text("{}")
+
+
+def test_ir_is_also_given_on_the_seeds_both_rows_hold(tmp_path):
+    spec = load_spec(write_spec(tmp_path, name="paired", episodes=3))
+    out = tmp_path / "out"
+    rewards = {("ddpg", 0): [-90, -60, -60], ("ddpg", 1): [-30, -20, -20], ("mpqdpg-n2", 0): [-90, -30, -30],
+               ("mpqdpg-n2", 1): [-50]}  # fmt: skip
+    write_training_totals(spec, out, rewards)
     # windows = episodes 2..3; DDPG (both seeds) R = [-60, -40, -40]: R_av -40, on seed 0 -60; n = 2 (seed 0 only) -30
     table = markdown_table(spec, out)
     assert "| mpqdpg-n2 | 1 | 3 | -30.0 | -30.0 | 0.0 | 0.25 (0.50 on seed 0) |" in table  # 1 - 30/40, 1 - 30/60
@@ -510,13 +515,7 @@ def test_extra_seeds_add_a_seed_to_one_row_and_the_row_holds_it(tmp_path):
     out = tmp_path / "out"
     rewards = {("ddpg", 0): [-90, -60, -60], ("ddpg", 1): [-30, -20, -20], ("mpqdpg-n2", 0): [-90, -30, -30],
                ("mpqdpg-n2", 1): [-50], ("mpqdpg-n2", 2): [-70, -50, -10]}  # fmt: skip
-    for cfg in spec.runs():
-        folder = cfg.folder(out)
-        folder.mkdir(parents=True)
-        r = rewards[(cfg.variant, cfg.seed)]
-        (folder / "episodes.csv").write_text("episode,timesteps,total_reward,rms_error,wall_time\n"
-                                             + "".join(f"{i + 1},{50 * (i + 1)},{x},1,{i}\n" for i, x in enumerate(r)))  # fmt: skip
-        (folder / "done.json").write_text("{}")
+    write_training_totals(spec, out, rewards)
     rows, missing = table_rows(spec, out)
     # RT2 n = 2 on seeds 0 and 2: R = [-80, -40, -20], window 2..3, R_av -30; DDPG R_av -40, on seed 0 -60
     assert rows[("RT2", "mpqdpg-n2")].seed_ids == (0, 2) and rows[("RT1", "mpqdpg-n2")].seed_ids == (0,)
