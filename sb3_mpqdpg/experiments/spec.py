@@ -104,15 +104,21 @@ class Spec:
     extra_seeds: dict[str, list[int]] = field(default_factory=dict)  # "<trajectory>/<variant>": seeds added to that row
     path: Path | None = None
 
+    def rows(self) -> dict[str, list[int]]:
+        """``<trajectory>/<variant>`` of each row, with the seeds its variant gives it (``extra_seeds`` aside)."""
+        return {f"{t}/{variant}": list(v.get("seeds", self.seeds))
+                for variant, v in self.variants.items() for t in v.get("trajectories", self.trajectories)}  # fmt: skip
+
     def runs(self) -> list[RunConfig]:
         out = []
-        for variant, v in self.variants.items():
-            for trajectory in v.get("trajectories", self.trajectories):
-                for seed in [*v.get("seeds", self.seeds), *self.extra_seeds.get(f"{trajectory}/{variant}", [])]:
-                    out.append(RunConfig(self.name, variant, v["algo"], self._conf(v["conf"]), dict(v.get("hyperparams", {})),
-                                         trajectory, int(seed), int(v.get("episodes", self.episodes)), self.checkpoint_every, self.eval_every,
-                                         self.eval_episodes, {**self.env_kwargs, **v.get("env_kwargs", {})},
-                                         float(v.get("reward_scale", 1.0)), self.snapshot_every))  # fmt: skip
+        for row, seeds in self.rows().items():
+            trajectory, variant = row.split("/", 1)
+            v = self.variants[variant]
+            for seed in [*seeds, *self.extra_seeds.get(row, [])]:
+                out.append(RunConfig(self.name, variant, v["algo"], self._conf(v["conf"]), dict(v.get("hyperparams", {})),
+                                     trajectory, int(seed), int(v.get("episodes", self.episodes)), self.checkpoint_every, self.eval_every,
+                                     self.eval_episodes, {**self.env_kwargs, **v.get("env_kwargs", {})},
+                                     float(v.get("reward_scale", 1.0)), self.snapshot_every))  # fmt: skip
         return out
 
     def _conf(self, conf: str) -> str:
@@ -191,11 +197,7 @@ def _check_extra_seeds(spec: Spec, path: Path) -> None:
     """``extra_seeds`` names rows the spec has, each with new integer seeds."""
     if not isinstance(spec.extra_seeds, dict):
         raise ValueError(f"spec {path}: extra_seeds must map '<trajectory>/<variant>' to a list of seeds")
-    rows = {
-        f"{t}/{name}": list(v.get("seeds", spec.seeds))
-        for name, v in spec.variants.items()
-        for t in v.get("trajectories", spec.trajectories)
-    }
+    rows = spec.rows()
     for row, seeds in spec.extra_seeds.items():
         if row not in rows:
             raise ValueError(f"spec {path}: extra_seeds names {row!r}, not one of the spec's rows {sorted(rows)}")
