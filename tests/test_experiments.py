@@ -1,6 +1,7 @@
 """The experiment runner (Ray, checkpoints, resume) and the report's statistics."""
 
 import csv
+import dataclasses
 import json
 import os
 import signal
@@ -539,6 +540,14 @@ def test_published_specs_load():
     assert carried.name == publish.name and carried.variants == publish.variants and carried.episodes == 1500
     added = {c.name for c in carried.runs()} - {c.name for c in publish.runs()}
     assert added == {"RT2/ddpg/seed_3", "RT2/mpqdpg-n2/seed_3"}  # in place of the two that cannot go on
+    # publish_2000.yml restates three variants: each of its runs must be publish_1500.yml's run, only longer
+    longer = {c.name: c for c in load_spec(REPO / "experiments" / "publish_2000.yml").runs()}
+    before = {c.name: c for c in carried.runs()}
+    assert {n for n, c in longer.items() if c.episodes == 2000} == {
+        f"{rt}/{v}/seed_{k}" for rt, v, seeds in [("RT1", "mpqdpg-n4", [0, 1, 2]), ("RT2", "mpqdpg-n4", [0, 1, 2]),
+                                                  ("RT2", "mpqdpg-n2", [0, 1, 2, 3])] for k in seeds}  # fmt: skip
+    for name, cfg in longer.items():
+        assert dataclasses.replace(cfg, episodes=before[name].episodes) == before[name], name
     for name in ("paper.yml", "publish.yml", "pilot.yml", "learns_better.yml"):
         spec = load_spec(REPO / "experiments" / name)
         assert spec.runs()
