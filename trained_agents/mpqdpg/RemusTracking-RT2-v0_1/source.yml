@@ -7,13 +7,13 @@ hyperparams:
   n_critics: 2
 reward_scale: 1.0
 trajectory: RT2
-seed: 2
-episode: 1190
-timesteps: 1190000
-eval_reward: -18404.044529691837
+seed: 3
+episode: 1340
+timesteps: 1340000
+eval_reward: -13485.613482675302
 eval_episodes: 3
 run_episodes_so_far: 1500
 fixed_start_replay:
-  total_reward: -18174.935
-  rms_error: 4.11
-  max_error: 9.415
+  total_reward: -16225.618
+  rms_error: 3.813
+  max_error: 8.654
