@@ -8,12 +8,12 @@ hyperparams:
 reward_scale: 1.0
 trajectory: RT2
 seed: 0
-episode: 1570
-timesteps: 1570000
-eval_reward: -13068.926676794363
+episode: 1890
+timesteps: 1890000
+eval_reward: -3949.725596425753
 eval_episodes: 3
-run_episodes_so_far: 1670
+run_episodes_so_far: 2000
 fixed_start_replay:
-  total_reward: -12967.167
-  rms_error: 3.545
-  max_error: 7.251
+  total_reward: -3875.858
+  rms_error: 1.956
+  max_error: 3.599
