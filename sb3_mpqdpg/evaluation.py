@@ -81,9 +81,22 @@ def run_episode(controller: Any, env: gym.Env, seed: int | None = None, options:
     )
 
 
+def line_styles(n: int) -> list[tuple[str, str]]:
+    """``n`` distinct (colour, line style) pairs: matplotlib's ten colours, solid, then the same ten
+    dashed, dotted and dash-dotted (its colour cycle alone repeats from the eleventh line on)."""
+    if n < 0:
+        raise ValueError(f"n must be >= 0, got {n}")
+    styles = ("-", "--", ":", "-.")
+    if n > 10 * len(styles):
+        raise ValueError(f"at most {10 * len(styles)} lines have distinct styles, got n={n}")
+    return [(f"C{i % 10}", styles[i // 10]) for i in range(n)]
+
+
 def plot_episodes(records: dict[str, EpisodeRecord], path: str | Path, title: str = "") -> Path:
     """Paper-style figure (as Figs. 8-12): path against the reference, x and y against time,
-    tracking error, thrust and rudder. Several controllers share each panel."""
+    tracking error, thrust and rudder. Several controllers share each panel, each in its own
+    colour and line style (:func:`line_styles`), named once in a legend under the panels with its
+    RMS tracking error."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -95,15 +108,15 @@ def plot_episodes(records: dict[str, EpisodeRecord], path: str | Path, title: st
     ax_path.plot(first.reference[:, 0], first.reference[:, 1], "k--", lw=1.2, label="reference")
     ax_x.plot(first.t, first.reference[:, 0], "k--", lw=1.2, label="reference")
     ax_y.plot(first.t, first.reference[:, 1], "k--", lw=1.2, label="reference")
-    for i, (name, rec) in enumerate(records.items()):
-        color = f"C{i}"
-        ax_path.plot(rec.state[:, 0], rec.state[:, 1], color=color, lw=1.3, label=name)
+    for (name, rec), (color, style) in zip(records.items(), line_styles(len(records)), strict=True):
+        label = f"{name} (RMS {rec.rms_error:.2f} m)"
+        ax_path.plot(rec.state[:, 0], rec.state[:, 1], color=color, ls=style, lw=1.3, label=label)
         ax_path.plot(rec.state[0, 0], rec.state[0, 1], "o", color=color)
-        ax_x.plot(rec.t, rec.state[:, 0], color=color, lw=1.1, label=name)
-        ax_y.plot(rec.t, rec.state[:, 1], color=color, lw=1.1, label=name)
-        ax_err.plot(rec.t[:-1], rec.error_norm, color=color, label=f"{name} (RMS {rec.rms_error:.2f} m)")
-        ax_thrust.plot(rec.t[:-1], rec.tau[:, 0], color=color, lw=0.9, label=name)
-        ax_rudder.plot(rec.t[:-1], np.degrees(rec.tau[:, 1]), color=color, lw=0.9, label=name)
+        ax_x.plot(rec.t, rec.state[:, 0], color=color, ls=style, lw=1.1)
+        ax_y.plot(rec.t, rec.state[:, 1], color=color, ls=style, lw=1.1)
+        ax_err.plot(rec.t[:-1], rec.error_norm, color=color, ls=style)
+        ax_thrust.plot(rec.t[:-1], rec.tau[:, 0], color=color, ls=style, lw=0.9)
+        ax_rudder.plot(rec.t[:-1], np.degrees(rec.tau[:, 1]), color=color, ls=style, lw=0.9)
     ax_path.set(xlabel="x (m)", ylabel="y (m)", title="path against the reference")
     ax_path.set_aspect("equal", adjustable="datalim")
     ax_x.set(xlabel="t (s)", ylabel="x (m)", title="x")
@@ -113,10 +126,15 @@ def plot_episodes(records: dict[str, EpisodeRecord], path: str | Path, title: st
     ax_rudder.set(xlabel="t (s)", ylabel="rudder (deg)", title="rudder angle")
     for ax in axes.ravel():
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
+    # one legend for the six panels, under them (the path panel holds every line once, with its RMS error)
+    handles, labels = ax_path.get_legend_handles_labels()
+    ncol = min(3, len(labels))
+    rows = -(-len(labels) // ncol)
+    bottom = 0.02 + 0.016 * rows
+    fig.legend(handles, labels, loc="lower center", ncol=ncol, fontsize=9, frameon=False)
     if title:
         fig.suptitle(title)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, bottom, 1, 1))
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=100)

@@ -9,7 +9,7 @@ import pytest
 import sb3_mpqdpg  # noqa: F401
 from sb3_mpqdpg.controllers import CONTROLLERS, LOSPID, NMPC, PIDNN, make_controller, steady_turn_radius
 from sb3_mpqdpg.evaluate import evaluate, main, parse_start, split_label
-from sb3_mpqdpg.evaluation import run_episode
+from sb3_mpqdpg.evaluation import line_styles, run_episode
 
 from envs.trajectories import PAPER_FIXED_START as PAPER_START
 
@@ -98,6 +98,14 @@ def test_common_evaluation_path(tmp_path, capsys):
     assert (tmp_path / "RemusTracking-RT2-v0.png").stat().st_size > 10_000
     # the same starts for every controller
     np.testing.assert_array_equal(results["los-pid"][1].state[0], results["rbf-nn"][1].state[0])
+
+
+def test_figure_lines_stay_distinct_past_the_colour_cycle():
+    # the fixed-start figures hold a dozen controllers: no two may share colour and line style
+    styles = line_styles(40)
+    assert len(set(styles)) == 40 and styles[0] != styles[10] and styles[0][0] == styles[10][0]
+    with pytest.raises(ValueError, match="n=41"):
+        line_styles(41)
 
 
 def test_a_saved_model_goes_through_the_same_path(tmp_path):
