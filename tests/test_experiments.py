@@ -120,8 +120,32 @@ def test_report_statistics_match_a_hand_computation(tmp_path):
     runs = runs_table(spec, out)
     assert "| RT1/ddpg/seed_1 | 6 | yes | 5 | 0.83 | 0 | - |" in runs  # wall time 5 s over 6 episodes
     seeds = seeds_table(spec, out)  # seed by seed, over the same window: -187.5 = mean(-300, -200, -100, -150)
-    assert "| RT1 | mpqdpg-n2 | 0 | -187.5 | -100.0 | - | 1 |" in seeds
-    assert "| RT1 | ddpg | 1 | -750.0 | -600.0 | - | 1 |" in seeds
+    assert "| RT1 | mpqdpg-n2 | 0 | -187.5 | -100.0 | - | 1 | too short / too short |" in seeds
+    assert "| RT1 | ddpg | 1 | -750.0 | -600.0 | - | 1 | too short / too short |" in seeds
+
+
+def test_each_seed_reads_its_own_flattening(tmp_path):
+    # a stuck seed's costs dominate the row's seed average, which reads flat; the seed still improving says so
+    spec = load_spec(write_spec(tmp_path, name="stuck", episodes=50, extra_variant=False))
+    out = tmp_path / "out"
+    curves = {0: np.full(50, -1e6), 1: -np.linspace(1000, 100, 50)}
+    for cfg in spec.runs():
+        folder = cfg.folder(out)
+        folder.mkdir(parents=True)
+        for name, header in (("episodes.csv", ["episode", "timesteps", "total_reward", "rms_error", "wall_time"]),
+                             ("eval.csv", ["episode", "timesteps", "eval_reward", "eval_rms_error"])):  # fmt: skip
+            with open(folder / name, "w", newline="") as f:
+                w = csv.writer(f)
+                w.writerow(header)
+                for i, r in enumerate(curves[cfg.seed]):
+                    w.writerow([i + 1, 50 * (i + 1), r, 1.0, i][: len(header)])
+        (folder / "done.json").write_text(json.dumps({"episodes": 50}))
+    text = report(spec, out)
+    assert "| RT1 | ddpg | 50 | 1.00 | flattened | 50 | 1.00 | flattened |" in text  # the row, on the seed average
+    last, before = np.median(-curves[1][-10:]), np.median(-curves[1][-20:-10])
+    ratio = f"{last / before:.2f} still improving"
+    assert f"| RT1 | ddpg | 1 | {np.mean(curves[1][16:]):.1f} | -100.0 | -100.0 (50) | 1 | {ratio} / {ratio} |" in text
+    assert "| RT1 | ddpg | 0 | -1000000.0 | -1000000.0 | -1000000.0 (1) | never | 1.00 flattened / 1.00 flattened |" in text
 
 
 def test_came_down_reads_the_trailing_moving_median_of_the_cost():

@@ -225,20 +225,27 @@ def came_down_at(rewards: np.ndarray, window: int = CAME_DOWN_WINDOW, cost: floa
 
 def seeds_table(spec: Spec, out: Path) -> str:
     """Per row of the table, seed by seed: R_av over the row's window, the seed's best training
-    episode, its best deterministic evaluation, and from which episode its training cost came down
-    (:func:`came_down_at`)."""
+    episode, its best deterministic evaluation, from which episode its training cost came down
+    (:func:`came_down_at`), and whether its own curves have flattened (:func:`trend_ratio` of its
+    training totals and of its evaluations, as :func:`flattening_table` reads the row's seed
+    averages, which a stuck seed's far larger costs can dominate)."""
     rows, _ = table_rows(spec, out)
     lines = [(f"Seed by seed (R_av over each row's window; came down: the {CAME_DOWN_WINDOW}-episode moving median "
-              f"of the training cost stays below {CAME_DOWN_COST:.0e} from that episode on):"), "",
-             "| trajectory | variant | seed | R_av | R_best | best evaluation (episode) | came down at |",
-             "|---|---|---|---|---|---|---|"]  # fmt: skip
+              f"of the training cost stays below {CAME_DOWN_COST:.0e} from that episode on; flattening: each seed's "
+              "own curves, read as in the table above):"), "",
+             "| trajectory | variant | seed | R_av | R_best | best evaluation (episode) | came down at | "
+             "flattening: training / evaluations |",
+             "|---|---|---|---|---|---|---|---|"]  # fmt: skip
     cfgs = {(c.trajectory, c.variant, c.seed): c for c in spec.runs()}
     for (trajectory, variant), row in rows.items():
         for seed in row.seed_ids:
             one = row.on_seeds({seed})  # the row's window and statistics, on this seed alone
             down = came_down_at(one.R)
+            trends = [trend_ratio(one.R), trend_ratio(eval_curve(spec, out, one)[1])]
+            trend = " / ".join("too short" if r is None else f"{r:.2f} {trend_word(r)}" for r in trends)
             lines.append(f"| {trajectory} | {variant} | {seed} | {one.R_av:.1f} | {one.R_best:.1f} | "
-                         f"{_best_eval_text(cfgs[(trajectory, variant, seed)], out)} | {'never' if down is None else down} |")  # fmt: skip
+                         f"{_best_eval_text(cfgs[(trajectory, variant, seed)], out)} | {'never' if down is None else down} | "
+                         f"{trend} |")  # fmt: skip
     return "\n".join(lines) + "\n"
 
 
