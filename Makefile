@@ -38,16 +38,17 @@ benchmark: $(STAMP)
 	$(PY) benchmarks/env_step.py
 	$(PY) benchmarks/train_throughput.py
 
-# Rebuild docs/results/{publish,publish_1500,publish_2000,learns_better}_report.md, their figures, and the saturation of every
+# Rebuild docs/results/{publish,publish_1500,publish_2000,publish_2500,learns_better}_report.md, their figures, and the saturation of every
 # run's policy snapshots (docs/results/snapshots.md) from the runs under $(RESULTS), as they stand
 # (a run folder copied in from another spec, whose config.json names that spec, is read there only;
-# SPEC:NAME pairs: publish_1500.yml and publish_2000.yml have publish.yml's name and runs, reported to 1500 / 2000 episodes).
+# SPEC:NAME pairs: publish_1500.yml, publish_2000.yml and publish_2500.yml have publish.yml's name and runs, reported to
+# 1500 / 2000 / 2500 episodes).
 # A run's reading is kept in its snapshots/saturation.md; a snapshot newer than it (or all, where
 # sb3_mpqdpg/diagnostics.py is newer) is read again, and the rows of snapshots no longer here are kept
 # (a clone, or a run carried without its early snapshots: git keeps the readings, not the policies;
 # rm $(RESULTS)/*/*/*/seed_*/snapshots/saturation.md redoes every reading whose snapshots are here).
 results: $(STAMP)
-	for spec in publish:publish publish_1500:publish publish_2000:publish learns_better:learns_better; do \
+	for spec in publish:publish publish_1500:publish publish_2000:publish publish_2500:publish learns_better:learns_better; do \
 	  name=$${spec#*:}; spec=$${spec%%:*}; \
 	  $(PY) -m sb3_mpqdpg.experiments report experiments/$$spec.yml --out $(RESULTS)/$$name \
 	    --figures docs/figures/$$spec > docs/results/$${spec}_report.md || exit 1; \

@@ -572,6 +572,14 @@ def test_published_specs_load():
                                                   ("RT2", "mpqdpg-n2", [0, 1, 2, 3])] for k in seeds}  # fmt: skip
     for name, cfg in longer.items():
         assert dataclasses.replace(cfg, episodes=before[name].episodes) == before[name], name
+    # publish_2500.yml: RT2 only, n = 4 to 2500, DDPG and n = 2 at publish_2000.yml's lengths
+    longest = {c.name: c for c in load_spec(REPO / "experiments" / "publish_2500.yml").runs()}
+    assert {n for n, c in longest.items() if c.episodes == 2500} == {f"RT2/mpqdpg-n4/seed_{k}" for k in (0, 1, 2)}
+    for name, cfg in longest.items():
+        assert name.startswith("RT2/")
+        expected = longer[name] if cfg.episodes != 2500 else dataclasses.replace(longer[name], episodes=2500)
+        assert cfg == expected, name
+    assert {n for n in longer if n.startswith("RT2/")} == set(longest)
     for name in ("paper.yml", "publish.yml", "pilot.yml", "learns_better.yml"):
         spec = load_spec(REPO / "experiments" / name)
         assert spec.runs()
