@@ -148,6 +148,29 @@ def test_each_seed_reads_its_own_flattening(tmp_path):
     assert "| RT1 | ddpg | 0 | -1000000.0 | -1000000.0 | -1000000.0 (1) | never | 1.00 flattened / 1.00 flattened |" in text
 
 
+def test_a_row_cut_to_its_shortest_seed_reads_every_seed_to_there(tmp_path):
+    # neither seed has its 100 episodes: the row goes to seed 0's 60, and seed 1's evaluations past 60 are not read
+    spec = load_spec(write_spec(tmp_path, name="cut", episodes=100, extra_variant=False))
+    out = tmp_path / "out"
+    lengths = {0: 60, 1: 80}
+    curve = np.concatenate([-np.linspace(1000, 100, 60), np.full(20, -1e6)])  # improving to 60, then far worse
+    for cfg in spec.runs():
+        folder = cfg.folder(out)
+        folder.mkdir(parents=True)
+        rows = "".join(f"{i + 1},{50 * (i + 1)},{curve[i]},1,{i}\n" for i in range(lengths[cfg.seed]))
+        (folder / "episodes.csv").write_text("episode,timesteps,total_reward,rms_error,wall_time\n" + rows)
+        evals = "".join(f"{i + 1},{50 * (i + 1)},{curve[i]},1\n" for i in range(lengths[cfg.seed]))
+        (folder / "eval.csv").write_text("episode,timesteps,eval_reward,eval_rms_error\n" + evals)
+    text = report(spec, out)
+    assert "| ddpg | 2 | 60 of 100 (unfinished) |" in text
+    last, before = np.median(-curve[48:60]), np.median(-curve[36:48])
+    ratio = f"{last / before:.2f} still improving"
+    assert f"| RT1 | ddpg | 60 | {ratio.split()[0]} | still improving | 60 | {ratio.split()[0]} | still improving |" in text
+    for seed in (0, 1):  # both seeds read to episode 60, training and evaluations alike
+        assert f"| RT1 | ddpg | {seed} | {np.mean(curve[20:60]):.1f} | -100.0 |" in text
+        assert f"| {ratio} / {ratio} |" in text.split(f"| RT1 | ddpg | {seed} |")[1].split("\n")[0] + "|"
+
+
 def test_came_down_reads_the_trailing_moving_median_of_the_cost():
     from sb3_mpqdpg.experiments.report import came_down_at
 

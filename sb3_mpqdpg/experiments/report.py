@@ -151,10 +151,13 @@ def table_rows(spec: Spec, out: Path) -> tuple[dict[tuple[str, str], Row], list[
 
 
 def eval_curve(spec: Spec, out: Path, row: Row) -> tuple[np.ndarray, np.ndarray]:
-    """Evaluation episodes all the seeds of ``row`` (:func:`table_rows`) have reached, and the
-    seed-averaged evaluation reward there."""
+    """Evaluation episodes all the seeds of ``row`` (:func:`table_rows`) have reached, up to the row's
+    episodes (a row cut to its shortest seed reads each seed's evaluations to there, as its training
+    totals), and the seed-averaged evaluation reward there."""
     cfgs = [c for c in spec.runs() if c.trajectory == row.trajectory and c.variant == row.variant and c.seed in row.seed_ids]
-    curves = [c for c in (read_run_eval(cfg, out) for cfg in cfgs) if len(c[0])]
+    within = ((episodes[episodes <= row.episodes], rewards[episodes <= row.episodes])
+              for episodes, rewards in (read_run_eval(cfg, out) for cfg in cfgs))  # fmt: skip
+    curves = [c for c in within if len(c[0])]
     if not curves:
         return np.zeros(0), np.zeros(0)
     n = min(len(c[0]) for c in curves)
