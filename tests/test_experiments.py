@@ -163,12 +163,11 @@ def test_a_row_cut_to_its_shortest_seed_reads_every_seed_to_there(tmp_path):
         (folder / "eval.csv").write_text("episode,timesteps,eval_reward,eval_rms_error\n" + evals)
     text = report(spec, out)
     assert "| ddpg | 2 | 60 of 100 (unfinished) |" in text
-    last, before = np.median(-curve[48:60]), np.median(-curve[36:48])
-    ratio = f"{last / before:.2f} still improving"
-    assert f"| RT1 | ddpg | 60 | {ratio.split()[0]} | still improving | 60 | {ratio.split()[0]} | still improving |" in text
+    ratio = f"{np.median(-curve[48:60]) / np.median(-curve[36:48]):.2f}"
+    assert f"| RT1 | ddpg | 60 | {ratio} | still improving | 60 | {ratio} | still improving |" in text
     for seed in (0, 1):  # both seeds read to episode 60, training and evaluations alike
-        assert f"| RT1 | ddpg | {seed} | {np.mean(curve[20:60]):.1f} | -100.0 |" in text
-        assert f"| {ratio} / {ratio} |" in text.split(f"| RT1 | ddpg | {seed} |")[1].split("\n")[0] + "|"
+        trend = f"{ratio} still improving / {ratio} still improving"
+        assert f"| RT1 | ddpg | {seed} | {np.mean(curve[20:60]):.1f} | -100.0 | -100.0 (60) | 1 | {trend} |" in text
 
 
 def test_came_down_reads_the_trailing_moving_median_of_the_cost():

@@ -79,11 +79,12 @@ def read_eval(folder: Path) -> tuple[np.ndarray, np.ndarray]:
     return np.array([int(r["episode"]) for r in rows]), np.array([float(r["eval_reward"]) for r in rows])
 
 
-def read_run_eval(cfg: RunConfig, out: Path) -> tuple[np.ndarray, np.ndarray]:
+def read_run_eval(cfg: RunConfig, out: Path, upto: int | None = None) -> tuple[np.ndarray, np.ndarray]:
     """:func:`read_eval` of a run, cut to its spec's episodes (``cfg.episodes``): a run carried further by a
-    longer spec (``publish_1500.yml``) is read to the shorter spec's end in that spec's report."""
+    longer spec (``publish_1500.yml``) is read to the shorter spec's end in that spec's report; ``upto``
+    cuts it shorter (a row's episodes, where the row is cut to its shortest seed)."""
     episodes, rewards = read_eval(cfg.folder(out))
-    keep = episodes <= cfg.episodes
+    keep = episodes <= (cfg.episodes if upto is None else min(cfg.episodes, upto))
     return episodes[keep], rewards[keep]
 
 
@@ -155,9 +156,7 @@ def eval_curve(spec: Spec, out: Path, row: Row) -> tuple[np.ndarray, np.ndarray]
     episodes (a row cut to its shortest seed reads each seed's evaluations to there, as its training
     totals), and the seed-averaged evaluation reward there."""
     cfgs = [c for c in spec.runs() if c.trajectory == row.trajectory and c.variant == row.variant and c.seed in row.seed_ids]
-    within = ((episodes[episodes <= row.episodes], rewards[episodes <= row.episodes])
-              for episodes, rewards in (read_run_eval(cfg, out) for cfg in cfgs))  # fmt: skip
-    curves = [c for c in within if len(c[0])]
+    curves = [c for c in (read_run_eval(cfg, out, upto=row.episodes) for cfg in cfgs) if len(c[0])]
     if not curves:
         return np.zeros(0), np.zeros(0)
     n = min(len(c[0]) for c in curves)
