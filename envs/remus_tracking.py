@@ -27,6 +27,15 @@ ENVELOPE_SPEED = 15.0  # m/s, bound on |u| and |v|
 ENVELOPE_YAW_RATE = 10.0  # rad/s, bound on |r|
 ENVELOPE_DISTANCE = 1000.0  # m, bound on |e|
 
+#: What the policy may be given (``observation=``): the paper's eq. (11), or ours, the tracking frame.
+OBSERVATIONS = ("paper", "tracking")
+#: What ``step`` returns as its reward (``reward=``): the paper's eq. (15), or ours, -log(1 + cost_scale * cost).
+REWARDS = ("paper", "log")
+#: Scales of the tracking observation (ours): u / 3 m/s, v / 1 m/s, r / 1 rad/s and the reference's
+#: velocity / 2 m/s (RT1 starts at 2.36 m/s, RT2 moves at 0.8-1.3 m/s).
+TRACKING_VELOCITY_SCALES = (3.0, 1.0, 1.0)
+REFERENCE_SPEED_SCALE = 2.0
+
 
 def _wrap_angle(angle: float) -> float:
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
@@ -68,10 +77,35 @@ class RemusTrackingEnv(gym.Env):
     :param substeps: integration substeps per control period (default 2; ``integrator="euler"``
         with ``substeps=1`` is the paper's eq. 8-9).
     :param coefficients: the vehicle's :class:`~envs.remus.RemusCoefficients` (the paper's by default).
+    :param observation: ``"paper"`` (eq. 11, the default) or ``"tracking"`` (ours; see below).
+    :param lookahead: control periods ahead of t_k at which the tracking observation gives the
+        reference (positive integers; default ``(1, 5, 10, 20, 30)``).
+    :param position_scale: metres of position error that map to 1 in the tracking observation (default 5).
+    :param reward: ``"paper"`` (eq. 15, the default) or ``"log"`` (ours): ``-log(1 + cost_scale * c_k)``
+        with ``c_k = e_k' e_k + tau_k' H tau_k``, the paper's per-step cost.
+    :param cost_scale: see ``reward="log"`` (default 1): costs above ``1 / cost_scale`` are compressed.
     :param render_mode: ``"rgb_array"`` or ``"human"``.
+
+    **Tracking observation** (``observation="tracking"``, ours; ``2 (1 + L) + 7`` values, L look-aheads,
+    19 by default): with ``R(psi)`` the body-to-earth rotation and ``p = [x, y]``,
+    ``[R(psi)' (d(t_k) - p), R(psi)' (d(t_{k+j}) - p) for j in lookahead] / position_scale``, the
+    reference's velocity ``R(psi)' (d_{k+1} - d_k) / Ts / 2``, ``u / 3, v, r`` and
+    ``cos, sin`` of ``psi - chi_d`` (``chi_d`` the reference's direction of travel), each clipped to
+    [-1, 1]. No absolute position or heading: translating and rotating the whole scene (reference and
+    vehicle) leaves it unchanged, so a policy does not depend on where the trajectory lies.
+
+    **Reward bookkeeping**: whatever ``reward`` is, ``info`` after ``step`` has ``paper_reward`` (eq. 15),
+    ``tracking_cost`` (``e_k' e_k``) and ``effort_cost`` (``tau_k' H tau_k``), so totals can always be
+    reported in the paper's units.
     """
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"], "render_fps": 10}
+    # the paper's formulation, also for envs pickled before these options existed (a run's random_state.pkl)
+    observation: str = "paper"
+    reward_mode: str = "paper"
+    lookahead: tuple[int, ...] = (1, 5, 10, 20, 30)
+    position_scale: float = 5.0
+    cost_scale: float = 1.0
 
     def __init__(
         self,
@@ -87,13 +121,21 @@ class RemusTrackingEnv(gym.Env):
         substeps: int = 2,
         coefficients: RemusCoefficients | None = None,
         render_mode: str | None = None,
+        observation: str = "paper",
+        lookahead: tuple[int, ...] | list[int] = (1, 5, 10, 20, 30),
+        position_scale: float = 5.0,
+        reward: str = "paper",
+        cost_scale: float = 1.0,
     ):
         super().__init__()
         self._init_kwargs = dict(
             trajectory=trajectory, Ts=Ts, episode_steps=episode_steps, H=H, thrust_bounds=thrust_bounds,
             max_rudder=max_rudder, initial_state_ranges=initial_state_ranges, position_bounds=position_bounds,
             integrator=integrator, substeps=substeps, coefficients=coefficients, render_mode=render_mode,
+            observation=observation, lookahead=lookahead, position_scale=position_scale, reward=reward,
+            cost_scale=cost_scale,
         )  # fmt: skip
+        self._check_formulation(observation, lookahead, position_scale, reward, cost_scale)
         if not (isinstance(Ts, (int, float)) and math.isfinite(Ts) and Ts > 0):
             raise ValueError(f"Ts must be a positive finite number of seconds, got {Ts!r}")
         if not (isinstance(episode_steps, (int, np.integer)) and episode_steps >= 1):
@@ -129,8 +171,10 @@ class RemusTrackingEnv(gym.Env):
         self.reference = task.reference
         self.initial_state_ranges = task.initial_state_ranges
         self.position_bounds = task.position_bounds
-        # d_k for k = 0 .. episode_steps + 1: the observation at the last step needs d_{K+1}
-        self._ref = self._tabulate(task.reference, self.episode_steps + 2)
+        # d_k for k = 0 .. episode_steps + 1 (+ the longest look-ahead): the observation at the last step needs d_{K+1}
+        self._ref = self._tabulate(
+            task.reference, self.episode_steps + 2 + (max(self.lookahead) if self.observation == "tracking" else 0)
+        )
         self._ref_list = [tuple(d) for d in self._ref.tolist()]
 
         (xl, xh), (yl, yh) = self.position_bounds
@@ -139,7 +183,8 @@ class RemusTrackingEnv(gym.Env):
         self.obs_high = np.array([xh, yh, math.pi, vel[0][1], vel[1][1], vel[2][1], xh, yh, xh, yh])
         self._obs_center = 0.5 * (self.obs_high + self.obs_low)
         self._obs_half = 0.5 * (self.obs_high - self.obs_low)
-        self.observation_space = spaces.Box(-1.0, 1.0, shape=(10,), dtype=np.float32)
+        n_obs = 10 if self.observation == "paper" else 2 * (1 + len(self.lookahead)) + 7
+        self.observation_space = spaces.Box(-1.0, 1.0, shape=(n_obs,), dtype=np.float32)
 
         self._state: tuple[float, ...] = (0.0,) * 6
         self._k = 0
@@ -157,6 +202,28 @@ class RemusTrackingEnv(gym.Env):
         if not np.allclose(H, H.T) or np.linalg.eigvalsh(H).min() < 0:
             raise ValueError("H must be symmetric positive semi-definite")
         return H
+
+    def _check_formulation(self, observation, lookahead, position_scale, reward, cost_scale) -> None:
+        if observation not in OBSERVATIONS:
+            raise ValueError(f"observation must be one of {OBSERVATIONS}, got {observation!r}")
+        if reward not in REWARDS:
+            raise ValueError(f"reward must be one of {REWARDS}, got {reward!r}")
+        try:
+            steps = tuple(lookahead)
+        except TypeError:
+            raise ValueError(
+                f"lookahead must be a sequence of positive integers (control periods), got {lookahead!r}"
+            ) from None
+        if not steps or not all(isinstance(j, (int, np.integer)) and not isinstance(j, bool) and j >= 1 for j in steps):
+            raise ValueError(
+                f"lookahead must be a non-empty sequence of positive integers (control periods), got {lookahead!r}"
+            )
+        for name, value in (("position_scale", position_scale), ("cost_scale", cost_scale)):
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be a positive finite number, got {value!r}")
+        self.observation, self.reward_mode = observation, reward
+        self.lookahead = tuple(int(j) for j in steps)
+        self.position_scale, self.cost_scale = float(position_scale), float(cost_scale)
 
     def _tabulate(self, reference: Trajectory, n: int) -> np.ndarray:
         table = np.empty((n, 2))
@@ -235,7 +302,24 @@ class RemusTrackingEnv(gym.Env):
 
     def _observation(self) -> np.ndarray:
         k = self._k
+        if self.observation == "tracking":
+            return self._tracking_observation(k)
         return self.normalize_observation((*self._state, *self._ref_list[k], *self._ref_list[k + 1]))
+
+    def _tracking_observation(self, k: int) -> np.ndarray:
+        x, y, psi, u, v, r = self._state
+        c, s = math.cos(psi), math.sin(psi)
+        ref = self._ref_list
+        obs = []
+        for j in (0, *self.lookahead):  # R(psi)' (d(t_{k+j}) - p), body frame
+            dx, dy = ref[k + j][0] - x, ref[k + j][1] - y
+            obs += [(c * dx + s * dy) / self.position_scale, (-s * dx + c * dy) / self.position_scale]
+        vx, vy = (ref[k + 1][0] - ref[k][0]) / self.Ts, (ref[k + 1][1] - ref[k][1]) / self.Ts
+        obs += [(c * vx + s * vy) / REFERENCE_SPEED_SCALE, (-s * vx + c * vy) / REFERENCE_SPEED_SCALE]
+        su, sv, sr = TRACKING_VELOCITY_SCALES
+        relative = psi - math.atan2(vy, vx) if vx or vy else 0.0
+        obs += [u / su, v / sv, r / sr, math.cos(relative), math.sin(relative)]
+        return np.clip(np.array(obs, dtype=np.float64), -1.0, 1.0).astype(np.float32)
 
     # ------------------------------------------------------------------ gymnasium API
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
@@ -289,7 +373,10 @@ class RemusTrackingEnv(gym.Env):
         xd, yd = self._ref_list[k]
         ex, ey = x - xd, y - yd
         h11, h12, h22 = self._h
-        reward = -(ex * ex + ey * ey + h11 * thrust * thrust + 2.0 * h12 * thrust * rudder + h22 * rudder * rudder)  # eq. (15)
+        tracking_cost = ex * ex + ey * ey
+        effort_cost = h11 * thrust * thrust + 2.0 * h12 * thrust * rudder + h22 * rudder * rudder
+        paper_reward = -(tracking_cost + effort_cost)  # eq. (15)
+        reward = paper_reward if self.reward_mode == "paper" else -math.log1p(self.cost_scale * (tracking_cost + effort_cost))
 
         new = _integrate(x, y, psi, u, v, r, thrust, rudder, self.Ts, self._k_model, self.integrator, self.substeps)
         self._k = k + 1
@@ -316,6 +403,9 @@ class RemusTrackingEnv(gym.Env):
             "tracking_error": np.array((ex, ey)),
             "tracking_error_norm": math.hypot(ex, ey),
             "tau": np.array((thrust, rudder)),
+            "paper_reward": paper_reward,
+            "tracking_cost": tracking_cost,
+            "effort_cost": effort_cost,
             "diverged": diverged,
         }
         truncated = self._k >= self.episode_steps and not diverged

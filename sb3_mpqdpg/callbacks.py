@@ -66,7 +66,7 @@ class TrackingMetricsCallback(BaseCallback):
                 continue
             self._errors[i].append(info["tracking_error"])
             self._taus[i].append(info["tau"])
-            self._rewards[i] += rewards[i]
+            self._rewards[i] += info.get("paper_reward", rewards[i])  # eq. (15), whatever the training reward
             if dones[i]:
                 metrics = episode_metrics(np.array(self._errors[i]), np.array(self._taus[i]), self._low, self._high)
                 metrics["episode_reward"] = float(self._rewards[i])

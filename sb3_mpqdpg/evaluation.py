@@ -66,7 +66,7 @@ def run_episode(controller: Any, env: gym.Env, seed: int | None = None, options:
         refs.append(info["reference"])
         errors.append(info["tracking_error"])
         taus.append(info["tau"])
-        rewards.append(reward)
+        rewards.append(info.get("paper_reward", reward))  # eq. (15), whatever the env's training reward
         diverged = bool(info["diverged"])
         done = terminated or truncated
     return EpisodeRecord(

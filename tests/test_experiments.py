@@ -1012,3 +1012,32 @@ def test_a_rebuild_that_writes_other_rows_than_the_kept_ones_stops_and_says_wher
     with pytest.raises(RebuildMismatchError, match=r"episode 2 of episodes\.csv"):
         run_one(longer.runs()[0], out, deadline=time.time(), rebuild=True)
     assert read_rows(folder / "episodes.csv") == rows and not (folder / "checkpoint" / "model.zip").exists()
+
+
+def test_eval_seed_evaluates_on_the_controllers_starts_and_totals_stay_in_paper_units(tmp_path):
+    from sb3_mpqdpg.experiments.runner import eval_starts
+
+    small = "{policy_kwargs: {net_arch: [8, 8]}, learning_starts: 60}"  # the first episode acts at random
+    spec_file = tmp_path / "tracking.yml"
+    spec_file.write_text(
+        "name: tracking\nepisodes: 2\nseeds: [0]\ntrajectories: [RT1]\ncheckpoint_every: 1\neval_every: 2\n"
+        "eval_episodes: 3\neval_seed: 0\nenv_kwargs: {episode_steps: 40, observation: tracking}\nvariants:\n"
+        f"  paper: {{algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {small}}}\n"
+        f"  log: {{algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {small}, env_kwargs: {{reward: log}}}}\n"
+    )
+    spec = load_spec(spec_file)
+    paper, log = spec.runs()
+    assert eval_starts(paper) == [0, 1, 2]  # reset(seed=0..2), as `evaluate --seed 0`
+    assert eval_starts(dataclasses.replace(paper, eval_seed=None))[0] != 0  # the paper's fixed start first
+    out = tmp_path / "out"
+    run_spec(spec, out, executor="serial")
+    # the first episode (40 steps < learning_starts = 60) acts from the same seeded samples under both rewards,
+    # so its eq. (15) total is the same although one run learned from -log(1 + cost)
+    first = [read_rows(cfg.folder(out) / "episodes.csv")[0]["total_reward"] for cfg in (paper, log)]
+    assert first[0] == first[1] and float(first[0]) < -1.0
+    assert [len(read_rows(cfg.folder(out) / "eval.csv")) for cfg in (paper, log)] == [1, 1]
+    good = spec_file.read_text()
+    for bad in ("-1", "1.5", "yes"):
+        spec_file.write_text(good.replace("eval_seed: 0", f"eval_seed: {bad}"))
+        with pytest.raises(ValueError, match="eval_seed"):
+            load_spec(spec_file)

@@ -20,7 +20,11 @@ def _tracked_files() -> list[Path]:
 def test_no_tracked_file_is_larger_than_5_mb():
     tracked = _tracked_files()
     assert tracked, "git ls-files listed nothing"
-    too_big = [f"{p.relative_to(ROOT)} ({p.stat().st_size / 2**20:.1f} MiB)" for p in tracked if p.is_file() and p.stat().st_size > MAX_TRACKED_BYTES]
+    too_big = [
+        f"{p.relative_to(ROOT)} ({p.stat().st_size / 2**20:.1f} MiB)"
+        for p in tracked
+        if p.is_file() and p.stat().st_size > MAX_TRACKED_BYTES
+    ]
     assert not too_big, f"tracked files over 5 MiB (keep checkpoints out of git): {too_big}"
 
 

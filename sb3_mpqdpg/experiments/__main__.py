@@ -1,10 +1,11 @@
-"""``python -m sb3_mpqdpg.experiments {run,report,export} SPEC [--out DIR] [--address ADDR]``.
+"""``python -m sb3_mpqdpg.experiments {run,report,goal,export} SPEC [--out DIR] [--address ADDR]``.
 
     python -m sb3_mpqdpg.experiments run experiments/publish.yml            # on this machine, one run per core
     python -m sb3_mpqdpg.experiments run experiments/publish.yml --address auto   # on an existing Ray cluster
     python -m sb3_mpqdpg.experiments run experiments/publish.yml --only 'RT2/*/seed_0'   # a part first
     python -m sb3_mpqdpg.experiments run experiments/publish.yml --time-limit 2h30m   # then stop at checkpoints
     python -m sb3_mpqdpg.experiments report experiments/publish.yml
+    python -m sb3_mpqdpg.experiments goal experiments/tracking.yml --figures docs/figures/tracking   # against LOS-PID
     python -m sb3_mpqdpg.experiments export experiments/publish.yml --variant mpqdpg-n4 --trajectory RT1
 
 ``export`` writes the best-evaluated model of a variant (over its seeds) to ``--to`` (default
@@ -24,6 +25,7 @@ import re
 from pathlib import Path
 
 from sb3_mpqdpg.experiments.export import export_agent
+from sb3_mpqdpg.experiments.goal import goal_report
 from sb3_mpqdpg.experiments.report import report
 from sb3_mpqdpg.experiments.runner import RunsFailedError, run_spec
 from sb3_mpqdpg.experiments.spec import load_spec
@@ -45,7 +47,7 @@ def parse_duration(text: str) -> float:
 
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("command", choices=["run", "report", "export"])
+    parser.add_argument("command", choices=["run", "report", "goal", "export"])
     parser.add_argument("spec")
     parser.add_argument("--out", default=None, help="results folder (default results/<name> beside the spec)")
     parser.add_argument("--address", default=None, help="address of an existing Ray cluster ('auto' to find it)")
@@ -63,6 +65,12 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--rebuild-checkpoints", action="store_true",
                         help="run: train runs whose checkpoint lacks its model and replay buffer (a clone) again from "
                              "episode 0 beside their rows, checked against them, instead of failing")  # fmt: skip
+    parser.add_argument(
+        "--window",
+        default="100-150",
+        metavar="FIRST-LAST",
+        help="goal: the episodes whose evaluations' median is held against LOS-PID (default 100-150)",
+    )
     parser.add_argument("--variant", default=None, help="export: the variant whose best agent to write")
     parser.add_argument("--trajectory", default=None, help="export: RT1 or RT2")
     parser.add_argument("--to", default="trained_agents", help="export: the agents folder (default trained_agents)")
@@ -93,6 +101,17 @@ def main(argv: list[str] | None = None) -> None:
         except ValueError as exc:
             parser.error(str(exc))
         print(f"wrote {path} ({path.stat().st_size / 1e6:.1f} MB); source: {path.parent / 'source.yml'}")
+    elif args.command == "goal":
+        try:
+            first, last = (int(x) for x in args.window.split("-"))
+            if not 0 <= first <= last:
+                raise ValueError
+        except ValueError:
+            parser.error(f"--window must be FIRST-LAST episodes with 0 <= FIRST <= LAST, got {args.window!r}")
+        try:
+            print(goal_report(spec, out, Path(args.figures) if args.figures else out / "figures", (first, last)), end="")
+        except ValueError as exc:
+            parser.error(str(exc))
     else:
         print(report(spec, out, Path(args.figures) if args.figures else None))
 

@@ -191,7 +191,10 @@ def _truncate_csv(path: Path, fields: list[str], last_episode: int) -> None:
 
 
 def eval_starts(cfg: RunConfig) -> list[dict | int]:
-    """The fixed evaluation starts: RT1's paper start, then seeded random starts."""
+    """The fixed evaluation starts: with ``eval_seed`` S, ``reset(seed=S + i)`` (the classical
+    controllers' starts for S = 0); without, RT1's paper start, then seeded random starts."""
+    if cfg.eval_seed is not None:
+        return [cfg.eval_seed + i for i in range(cfg.eval_episodes)]
     starts: list[dict | int] = [PAPER_FIXED_START] if cfg.trajectory == "RT1" else []
     seed = 10_000
     while len(starts) < cfg.eval_episodes:
@@ -389,6 +392,7 @@ def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild:
         def _on_training_start(self) -> None:
             self.started = time.perf_counter() - state["wall_time"]
             self.errors: list[float] = []
+            self.paper_total = 0.0  # the episode's eq. (15) total, whatever the algorithm learns from
             best = read_best_eval(folder)
             self.best = -math.inf if best is None else float(best["eval_reward"])
             self.finished: int | None = None
@@ -399,15 +403,16 @@ def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild:
             info = self.locals["infos"][0]
             if "tracking_error_norm" in info:
                 self.errors.append(info["tracking_error_norm"])
+                self.paper_total += info["paper_reward"]
             if not self.locals["dones"][0]:
                 return True
             state["episodes"] += 1
             episode = state["episodes"]
             wall = time.perf_counter() - self.started
             with open(folder / "episodes.csv", "a", newline="") as f:
-                csv.writer(f).writerow([episode, self.num_timesteps, info["episode"]["r"],
+                csv.writer(f).writerow([episode, self.num_timesteps, round(self.paper_total, 6),  # as Monitor rounds
                                         float(np.sqrt(np.mean(np.square(self.errors)))), round(wall, 2)])  # fmt: skip
-            self.errors = []
+            self.errors, self.paper_total = [], 0.0
             self.finished = episode  # evaluated and checkpointed at the end of this rollout
             return True
 

@@ -10,6 +10,8 @@ A spec is a YAML file::
     checkpoint_every: 10       # episodes between checkpoints (model + replay buffer)
     eval_every: 10             # episodes between deterministic evaluations
     eval_episodes: 3           # fixed starts per evaluation
+    eval_seed: null            # null: RT1's paper start, then seeds 10000, 10001, ...; an integer S:
+                               # reset(seed=S + i), the starts of `python -m sb3_mpqdpg.evaluate --seed S`
     snapshot_every: 0          # episodes between policy snapshots (weights only) kept in snapshots/; 0: none
     env_kwargs: {}             # passed to gym.make (e.g. episode_steps for quick tests)
     variants:
@@ -74,6 +76,7 @@ class RunConfig:
     env_kwargs: dict[str, Any] = field(default_factory=dict)
     reward_scale: float = 1.0
     snapshot_every: int = 0
+    eval_seed: int | None = None
 
     @property
     def env_id(self) -> str:
@@ -100,6 +103,7 @@ class Spec:
     eval_every: int = 10
     eval_episodes: int = 3
     snapshot_every: int = 0
+    eval_seed: int | None = None
     env_kwargs: dict[str, Any] = field(default_factory=dict)
     extra_seeds: dict[str, list[int]] = field(default_factory=dict)  # "<trajectory>/<variant>": seeds added to that row
     path: Path | None = None
@@ -118,7 +122,7 @@ class Spec:
                 out.append(RunConfig(self.name, variant, v["algo"], self._conf(v["conf"]), dict(v.get("hyperparams", {})),
                                      trajectory, int(seed), int(v.get("episodes", self.episodes)), self.checkpoint_every, self.eval_every,
                                      self.eval_episodes, {**self.env_kwargs, **v.get("env_kwargs", {})},
-                                     float(v.get("reward_scale", 1.0)), self.snapshot_every))  # fmt: skip
+                                     float(v.get("reward_scale", 1.0)), self.snapshot_every, self.eval_seed))  # fmt: skip
         return out
 
     def _conf(self, conf: str) -> str:
@@ -159,7 +163,16 @@ def load_spec(path: str | Path) -> Spec:  # noqa: C901 (one check per key, each 
     missing = required - set(raw)
     if missing:
         raise ValueError(f"spec {path}: missing {sorted(missing)}")
-    optional = {"baseline", "checkpoint_every", "eval_every", "eval_episodes", "env_kwargs", "snapshot_every", "extra_seeds"}
+    optional = {
+        "baseline",
+        "checkpoint_every",
+        "eval_every",
+        "eval_episodes",
+        "env_kwargs",
+        "snapshot_every",
+        "extra_seeds",
+        "eval_seed",
+    }
     unknown = set(raw) - required - optional
     if unknown:
         raise ValueError(f"spec {path}: unknown keys {sorted(unknown)}")
@@ -167,6 +180,8 @@ def load_spec(path: str | Path) -> Spec:  # noqa: C901 (one check per key, each 
     for key in ("episodes", "checkpoint_every", "eval_every", "eval_episodes"):
         if not _is_count(getattr(spec, key), 1):
             raise ValueError(f"spec {path}: {key} must be an integer >= 1")
+    if spec.eval_seed is not None and not _is_count(spec.eval_seed, 0):
+        raise ValueError(f"spec {path}: eval_seed must be an integer >= 0 or null, got {spec.eval_seed!r}")
     if not _is_count(spec.snapshot_every, 0):
         raise ValueError(f"spec {path}: snapshot_every must be an integer >= 0 (0: no snapshots)")
     for t in spec.trajectories:

@@ -1,0 +1,24 @@
+# Learned agents that track: MPQ-DPG with the tracking formulation (ours, docs/environment.md), screened
+# one lever at a time on RT1, then on RT2. Every variant uses the tracking observation (body-frame errors to
+# the reference now and 1, 5, 10, 20, 30 periods ahead, the reference's velocity, u, v, r, relative heading)
+# and trains on -log(1 + cost_scale * cost) (cost = eq. (15)'s per-step cost); every total the runner, the
+# report and the evaluations print stays in eq. (15)'s units.
+# Evaluations: the deterministic policy on reset(seed=0..19), the 20 starts of the classical controllers'
+# table (python -m sb3_mpqdpg.evaluate los-pid nmpc --episodes 20 --seed 0), every 10 episodes.
+# The goal: the median of a run's evaluations over episodes 100-150 better than LOS-PID's mean on the same
+# starts (python -m sb3_mpqdpg.experiments goal experiments/tracking.yml).
+# Levers, each against mpqdpg-n2 (the paper's hyper-parameters):
+# - cost10: cost_scale 10, so the log compresses costs above 0.1 per step instead of above 1: a steeper
+#   reward near the path, where a 0.4 m offset costs 0.16 a step.
+name: tracking
+episodes: 150
+seeds: [0, 1]
+trajectories: [RT1]
+checkpoint_every: 10
+eval_every: 10
+eval_episodes: 20
+eval_seed: 0
+env_kwargs: {observation: tracking, reward: log}
+variants:
+  mpqdpg-n2: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml}
+  mpqdpg-n2-cost10: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, env_kwargs: {cost_scale: 10}}

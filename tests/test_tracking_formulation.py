@@ -1,0 +1,139 @@
+"""The tracking formulation (ours): body-frame observation, log-cost reward, paper-unit bookkeeping."""
+
+import math
+
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env as gym_check_env
+
+from envs import RemusTrackingEnv, rt1, rt2
+from envs.trajectories import PAPER_TASKS
+from sb3_mpqdpg.evaluation import run_episode
+
+TRACKING = {"observation": "tracking", "reward": "log"}
+
+
+def _actions(n, seed=0):
+    rng = np.random.default_rng(seed)
+    return np.column_stack([rng.uniform(-20.0, 60.0, n), rng.uniform(-0.24, 0.24, n)])
+
+
+def test_checkers_pass_and_the_box_holds_19_values():
+    env = RemusTrackingEnv("RT2", **TRACKING)
+    gym_check_env(env, skip_render_check=True)
+    assert env.observation_space.shape == (19,)
+    assert RemusTrackingEnv("RT1", observation="tracking", lookahead=(1, 10)).observation_space.shape == (13,)
+
+
+@pytest.mark.parametrize("name", ["RT1", "RT2"])
+def test_observation_is_unchanged_when_the_whole_scene_is_translated_and_rotated(name):
+    theta, shift = 2.1, np.array([130.0, -75.0])
+    rot = np.array([[math.cos(theta), -math.sin(theta)], [math.sin(theta), math.cos(theta)]])
+    reference = PAPER_TASKS[name].reference
+
+    def moved(t):
+        return rot @ np.asarray(reference(t)) + shift
+
+    start = {"eta": [15.3, 0.4, 1.2] if name == "RT1" else [-40.5, 0.6, 1.4], "phi": [1.2, 0.1, -0.05]}
+    eta = np.asarray(start["eta"])
+    start_moved = {"eta": [*(rot @ eta[:2] + shift), eta[2] + theta], "phi": start["phi"]}
+    env = RemusTrackingEnv(reference, observation="tracking")
+    env_moved = RemusTrackingEnv(moved, observation="tracking")
+    obs, _ = env.reset(options=start)
+    obs_moved, _ = env_moved.reset(options=start_moved)
+    differ = 0
+    for action in _actions(200):
+        np.testing.assert_allclose(obs_moved, obs, atol=2e-5)
+        differ += int(np.any(np.abs(obs) < 0.999))
+        obs, reward, *_ = env.step(action)
+        obs_moved, reward_moved, *_ = env_moved.step(action)
+        assert reward_moved == pytest.approx(reward, rel=1e-6, abs=1e-9)
+    assert differ == 200  # not a clipped observation passing for an invariant one
+    # the paper's observation (absolute positions) is not invariant
+    paper, paper_moved = RemusTrackingEnv(reference), RemusTrackingEnv(moved)
+    assert not np.allclose(paper.reset(options=start)[0], paper_moved.reset(options=start_moved)[0], atol=1e-3)
+
+
+def test_tracking_observation_by_hand():
+    env = RemusTrackingEnv("RT1", observation="tracking", lookahead=(1, 10), position_scale=4.0)
+    x, y, psi, u, v, r = 14.5, 0.3, 1.0, 1.3, -0.2, 0.1
+    obs, _ = env.reset(options={"eta": [x, y, psi], "phi": [u, v, r]})
+    c, s = math.cos(psi), math.sin(psi)
+    expected = []
+    for j in (0, 1, 10):
+        dx, dy = rt1(0.1 * j) - np.array([x, y])
+        expected += [(c * dx + s * dy) / 4.0, (-s * dx + c * dy) / 4.0]
+    vx, vy = (rt1(0.1) - rt1(0.0)) / 0.1
+    expected += [(c * vx + s * vy) / 2.0, (-s * vx + c * vy) / 2.0, u / 3.0, v, r]
+    chi = math.atan2(vy, vx)
+    expected += [math.cos(psi - chi), math.sin(psi - chi)]
+    np.testing.assert_allclose(obs, np.clip(expected, -1, 1), atol=1e-6)
+    far, _ = env.reset(options={"eta": [40.0, 0.3, psi], "phi": [u, v, r]})
+    assert far[0] == -1.0 or far[1] == -1.0 or far[0] == 1.0 or far[1] == 1.0  # clipped into the Box
+
+
+@pytest.mark.parametrize("cost_scale", [1.0, 10.0])
+def test_log_reward_and_the_paper_units_in_info(cost_scale):
+    paper = RemusTrackingEnv("RT2")
+    log = RemusTrackingEnv("RT2", reward="log", cost_scale=cost_scale)
+    paper.reset(seed=4)
+    log.reset(seed=4)
+    for action in _actions(100, seed=1):
+        _, r_paper, *_, info_paper = paper.step(action)
+        _, r_log, *_, info = log.step(action)
+        assert info["paper_reward"] == r_paper == info_paper["paper_reward"]
+        e, tau = info["tracking_error"], info["tau"]
+        assert info["tracking_cost"] == pytest.approx(float(e @ e), rel=1e-12)
+        assert info["effort_cost"] == pytest.approx(0.001 * float(tau @ tau), rel=1e-12)
+        assert r_paper == pytest.approx(-(info["tracking_cost"] + info["effort_cost"]), rel=1e-12)
+        assert r_log == pytest.approx(-math.log(1.0 + cost_scale * (info["tracking_cost"] + info["effort_cost"])), rel=1e-12)
+
+
+def test_episode_totals_stay_in_paper_units_whatever_the_training_reward():
+    class Replay:  # the same actions, whatever it is shown
+        def __init__(self):
+            self.actions = iter(_actions(1000, seed=2))
+
+        def predict(self, obs, deterministic=True):
+            return next(self.actions), None
+
+    plain = run_episode(Replay(), RemusTrackingEnv("RT1", episode_steps=300), seed=5)
+    tracking = run_episode(Replay(), RemusTrackingEnv("RT1", episode_steps=300, **TRACKING), seed=5)
+    assert tracking.total_reward == plain.total_reward
+    assert tracking.observations.shape == (300, 19)
+
+
+def test_rt2_reference_velocity_feeds_forward():
+    env = RemusTrackingEnv("RT2", observation="tracking")
+    obs, _ = env.reset(options={"eta": [-40.0, 0.0, 0.0], "phi": [1.0, 0.0, 0.0]})  # heading +x
+    vx, vy = (rt2(0.1) - rt2(0.0)) / 0.1
+    assert obs[12] == pytest.approx(vx / 2.0, abs=1e-6) and obs[13] == pytest.approx(vy / 2.0, abs=1e-6)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "named"),
+    [
+        ({"observation": "absolute"}, "observation"),
+        ({"reward": "exp"}, "reward"),
+        ({"lookahead": (0, 5)}, "lookahead"),
+        ({"lookahead": (1.5,)}, "lookahead"),
+        ({"lookahead": ()}, "lookahead"),
+        ({"lookahead": 5}, "lookahead"),
+        ({"lookahead": (True,)}, "lookahead"),
+        ({"position_scale": 0.0}, "position_scale"),
+        ({"cost_scale": -1.0}, "cost_scale"),
+        ({"cost_scale": math.inf}, "cost_scale"),
+    ],
+)
+def test_bad_formulation_arguments_name_themselves(kwargs, named):
+    with pytest.raises(ValueError, match=named):
+        RemusTrackingEnv("RT1", **kwargs)
+
+
+def test_envs_pickled_before_the_options_existed_still_step():
+    env = RemusTrackingEnv("RT1")
+    env.reset(seed=0)
+    for name in ("observation", "reward_mode", "lookahead", "position_scale", "cost_scale"):
+        del env.__dict__[name]  # as an env unpickled from an older run's random_state.pkl
+    obs, reward, *_, info = env.step([10.0, 0.0])
+    assert obs.shape == (10,) and reward == info["paper_reward"]
