@@ -9,6 +9,11 @@ for the others; ``LABEL=path.zip`` names it in the table and figure). Episode i 
 a fixed state with ``--start paper`` (eta = [16, -1, pi/3], phi = [1, 0.1, 0]) or
 ``--start x,y,psi,u,v,r``. ``--ts`` changes the control period (the episode stays 100 s long).
 
+A saved model runs on the env options it was trained with (its observation and training reward, e.g. the
+tracking formulation), read from beside it: ``<folder>/<env>/args.yml`` (rl_zoo3's and ``trained_agents/``'s
+layout) or ``config.json`` (an experiment run's folder); the classical controllers run on the plain env.
+Every total is eq. (15)'s, whatever the agent learned from, so all rows compare like with like.
+
 Prints, per controller: total reward (mean, std, best), RMS and max tracking error, control effort
 (mean |thrust|, mean |rudder|) and the time spent in saturation; writes that table to ``OUT/table.txt``,
 ``OUT/summary.csv`` (one row per episode) and ``OUT/<env>.png``, the paper-style figure of every controller's first
@@ -19,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import dataclasses
 import math
 from pathlib import Path
 from typing import Any
@@ -57,6 +63,38 @@ def load_model(spec: str) -> Any:
     return algos[algo].load(path, device="cpu")
 
 
+def saved_env_kwargs(path: str | Path) -> dict[str, Any]:
+    """The env options a saved model was trained with, from beside it (``{}`` where nothing is saved)."""
+    import json
+
+    import yaml
+
+    path = Path(path if str(path).endswith(".zip") else f"{path}.zip")
+    args = path.parent / path.stem / "args.yml"  # rl_zoo3: <folder>/<env>.zip beside <folder>/<env>/args.yml
+    if args.exists():
+        loaded = yaml.load(args.read_text(), Loader=yaml.UnsafeLoader) or {}  # rl_zoo3 writes an OrderedDict
+        return dict(loaded.get("env_kwargs") or {})
+    config = path.parent / "config.json"  # an experiment run's folder (model.zip, best_model.zip)
+    if config.exists():
+        from sb3_mpqdpg.experiments.runner import run_env_kwargs
+        from sb3_mpqdpg.experiments.spec import REPO_ROOT, RunConfig
+
+        recorded = json.loads(config.read_text())
+        fields = set(RunConfig.__dataclass_fields__)
+        cfg = RunConfig(**{k: v for k, v in recorded.items() if k in fields})
+        conf = Path(cfg.conf) if Path(cfg.conf).is_absolute() else REPO_ROOT / cfg.conf
+        return run_env_kwargs(dataclasses.replace(cfg, conf=str(conf)))
+    return {}
+
+
+def env_kwargs_of(spec: str) -> dict[str, Any]:
+    """What ``gym.make`` needs besides the env id for a CONTROLLER: a saved model's own options, or none."""
+    path = split_algo(split_label(spec)[1])[1]
+    if split_label(spec)[1] in CONTROLLERS or not (Path(path).exists() or Path(path + ".zip").exists()):
+        return {}
+    return saved_env_kwargs(path)
+
+
 def split_label(spec: str) -> tuple[str | None, str]:
     """``LABEL=[algo:]path.zip`` to ``(LABEL, "[algo:]path.zip")``; ``(None, spec)`` without a label.
     The label may itself hold ``=`` (``"n=4=agent.zip"``): the split is at the first ``=`` after which
@@ -76,7 +114,11 @@ def build(spec: str, env: gym.Env) -> tuple[str, Any]:
     if spec in CONTROLLERS:
         return spec, make_controller(spec, env)
     if spec.endswith(".zip") or ":" in spec or Path(spec + ".zip").exists():
-        return Path(spec.split(":")[-1]).stem, load_model(spec)
+        model = load_model(spec)
+        if model.observation_space.shape != env.observation_space.shape:
+            raise ValueError(f"{spec}: the model takes observations of shape {model.observation_space.shape}, the env "
+                             f"gives {env.observation_space.shape}: save its env options beside it (args.yml)")  # fmt: skip
+        return Path(spec.split(":")[-1]).stem, model
     raise ValueError(f"unknown controller {spec!r}: use one of {sorted(CONTROLLERS)} or a saved model path.zip")
 
 
@@ -102,7 +144,7 @@ def evaluate(specs: list[str], env_id: str, episodes: int, seed: int, start: dic
     env_kwargs = {} if ts is None else {"Ts": ts, "episode_steps": round(100.0 / ts)}
     results: dict[str, list[EpisodeRecord]] = {}
     for spec in specs:
-        env = gym.make(env_id, **env_kwargs)
+        env = gym.make(env_id, **{**env_kwargs_of(spec), **env_kwargs})
         name, controller = build(spec, env)
         if name in results:
             raise ValueError(f"two controllers are named {name!r}: give one a label, LABEL=path.zip")

@@ -14,7 +14,10 @@ every flag to rl_zoo3 unchanged:
   SB3's DDPG with the paper's two learning rates) to ``rl_zoo3.utils.ALGOS``;
 - their Optuna samplers to ``rl_zoo3.hyperparams_opt`` (``optimize``);
 - ``noise_dt`` as a hyper-parameter next to ``noise_type``/``noise_std``: rl_zoo3 builds an
-  Ornstein-Uhlenbeck noise with SB3's default dt = 1e-2; the paper's process has dt = 1.
+  Ornstein-Uhlenbeck noise with SB3's default dt = 1e-2; the paper's process has dt = 1;
+- ``env_kwargs`` in a config's env block (e.g. ``zoo_configs/mpqdpg_tracking.yml``): ``train`` passes
+  them as rl_zoo3's ``--env-kwargs`` (so they are saved in the run's ``args.yml``, which ``enjoy``
+  reads back) unless the command line gives ``--env-kwargs`` itself; they never reach the model.
 
 Importing this module also registers the RemusTracking envs. Everything runs with denormal floats
 flushed to zero, for every algorithm alike (see ``sb3_mpqdpg.common.denormals``).
@@ -68,6 +71,7 @@ def _with_noise_dt(preprocess):
     """Wrap ``ExperimentManager._preprocess_action_noise`` so that ``noise_dt`` sets the OU time step."""
 
     def wrapper(self, hyperparams, saved_hyperparams, env):
+        hyperparams.pop("env_kwargs", None)  # the env's, passed as --env-kwargs by main()
         noise_dt = hyperparams.pop("noise_dt", None)
         hyperparams = preprocess(self, hyperparams, saved_hyperparams, env)
         if noise_dt is not None:
@@ -112,6 +116,8 @@ def main(argv: list[str] | None = None) -> None:
 
     if command == "optimize":
         command, rest = "train", ["-optimize", *rest]
+    if command == "train":
+        rest = with_config_env_kwargs(rest)
     sys.argv = [f"sb3_mpqdpg.zoo {command}", *rest]
     with flush_denormals(True):
         if command == "train":
@@ -124,6 +130,40 @@ if __name__ == "__main__":
     main()
 
 
+def _flag_value(argv: list[str], *names: str) -> str | None:
+    for i, arg in enumerate(argv):
+        for name in names:
+            if arg == name and i + 1 < len(argv):
+                return argv[i + 1]
+            if arg.startswith(name + "="):
+                return arg.split("=", 1)[1]
+    return None
+
+
+def config_env_kwargs(conf_file: str | Path, env_id: str) -> dict[str, Any]:
+    """The ``env_kwargs`` of ``env_id``'s block in a zoo config (``{}`` where it has none)."""
+    import yaml
+
+    with open(conf_file) as f:
+        blocks = yaml.safe_load(f) or {}
+    env_kwargs = (blocks.get(env_id) or {}).get("env_kwargs") or {}
+    if not isinstance(env_kwargs, dict):
+        raise ValueError(f"{conf_file}: env_kwargs of {env_id!r} must be a mapping, got {env_kwargs!r}")
+    return dict(env_kwargs)
+
+
+def with_config_env_kwargs(argv: list[str]) -> list[str]:
+    """rl_zoo3 ``train`` flags with the config block's ``env_kwargs`` added as ``--env-kwargs key:value``
+    (values as Python literals, as rl_zoo3's ``StoreDict`` reads them), unless ``--env-kwargs`` is given."""
+    conf, env_id = _flag_value(argv, "--conf-file", "-conf"), _flag_value(argv, "--env")
+    if conf is None or env_id is None or "--env-kwargs" in argv or not conf.endswith((".yml", ".yaml")):
+        return argv
+    env_kwargs = config_env_kwargs(conf, env_id)
+    if not env_kwargs:
+        return argv
+    return [*argv, "--env-kwargs", *(f"{key}:{value!r}" for key, value in env_kwargs.items())]
+
+
 def load_hyperparams(
     conf_file: str | Path, env_id: str, n_actions: int, overrides: dict[str, Any] | None = None
 ) -> dict[str, Any]:
@@ -132,7 +172,8 @@ def load_hyperparams(
     Handles what this project's configs use: ``policy_kwargs`` (a Python string), ``noise_type`` /
     ``noise_std`` / ``noise_dt`` (to an ``ActionNoise``), and drops what belongs to the launcher
     (``n_timesteps``, ``policy``, ``callback``). ``overrides`` are merged into the block first, as
-    rl_zoo3's ``-params`` would (so ``{"noise_dt": 0.01}`` changes the noise). Scripts (the experiment
+    rl_zoo3's ``-params`` would (so ``{"noise_dt": 0.01}`` changes the noise); the block's ``env_kwargs``
+    are the env's (:func:`config_env_kwargs`), not the model's. Scripts (the experiment
     runner) read the configs through this, so the hyper-parameters live only in ``zoo_configs/`` and
     the class defaults.
     """
@@ -144,7 +185,7 @@ def load_hyperparams(
     if env_id not in blocks:
         raise ValueError(f"{conf_file} has no block for {env_id!r} (it has {sorted(blocks)})")
     params = {**blocks[env_id], **(overrides or {})}
-    for key in ("n_timesteps", "policy", "callback"):
+    for key in ("n_timesteps", "policy", "callback", "env_kwargs"):  # env_kwargs: config_env_kwargs
         params.pop(key, None)
     unsupported = {"normalize", "n_envs", "frame_stack", "env_wrapper", "vec_env_wrapper"} & set(params)
     if unsupported:

@@ -137,3 +137,31 @@ def test_envs_pickled_before_the_options_existed_still_step():
         del env.__dict__[name]  # as an env unpickled from an older run's random_state.pkl
     obs, reward, *_, info = env.step([10.0, 0.0])
     assert obs.shape == (10,) and reward == info["paper_reward"]
+
+
+def test_evaluate_runs_a_saved_agent_on_its_own_env_options_beside_controllers_on_the_plain_env(tmp_path):
+    import yaml
+
+    from sb3_mpqdpg import MPQDPG
+    from sb3_mpqdpg.evaluate import evaluate
+
+    env_kwargs = {"observation": "tracking", "reward": "log", "episode_steps": 50}
+    model = MPQDPG("MlpPolicy", RemusTrackingEnv("RT1", **env_kwargs), policy_kwargs={"net_arch": [8]}, seed=0, device="cpu")
+    folder = tmp_path / "mpqdpg" / "RemusTracking-RT1-v0_1"
+    (folder / "RemusTracking-RT1-v0").mkdir(parents=True)
+    model.save(folder / "RemusTracking-RT1-v0.zip")
+    (folder / "RemusTracking-RT1-v0" / "args.yml").write_text(
+        yaml.safe_dump({"env_kwargs": {"observation": "tracking", "reward": "log"}})
+    )
+    zip_path = str(folder / "RemusTracking-RT1-v0.zip")
+    results = evaluate([f"agent={zip_path}", "los-pid"], "RemusTracking-RT1-v0", 2, 0, out=None)
+    agent, los_pid = results["agent"], results["los-pid"]
+    assert agent[0].observations.shape[1] == 19 and los_pid[0].observations.shape[1] == 10
+    by_hand = run_episode(model, RemusTrackingEnv("RT1", observation="tracking", reward="log"), seed=1)
+    assert agent[1].total_reward == by_hand.total_reward
+    plain = RemusTrackingEnv("RT1")  # the agent's inputs replayed on the plain env: eq. (15)'s total, to the digit
+    plain.reset(seed=1)
+    assert sum(plain.step(tau)[1] for tau in agent[1].tau) == pytest.approx(agent[1].total_reward, rel=1e-12)
+    (folder / "RemusTracking-RT1-v0" / "args.yml").unlink()
+    with pytest.raises(ValueError, match="args.yml"):
+        evaluate([zip_path], "RemusTracking-RT1-v0", 1, 0, out=None)

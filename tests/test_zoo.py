@@ -142,3 +142,37 @@ def test_callbacks_with_plain_sb3_ddpg(tmp_path):
     assert "eval_tracking/trajectory" in acc.Tags()["images"]
     with pytest.raises(ValueError, match="eval_freq"):
         TrackingEvalCallback(eval_freq=0)
+
+
+# ---------------------------------------------------------------- the tracking formulation's config
+
+
+def test_tracking_config_is_the_paper_config_on_the_tracking_env():
+    tracking, paper = block("mpqdpg_tracking.yml"), block("mpqdpg.yml")
+    assert tracking.pop("env_kwargs") == {"observation": "tracking", "reward": "log"}
+    assert tracking.pop("n_timesteps") == 150_000  # the goal's 150 episodes
+    paper.pop("n_timesteps")
+    assert tracking == paper
+    assert block("mpqdpg_tracking.yml", "RemusTracking-RT2-v0") == block("mpqdpg_tracking.yml")
+
+
+def test_zoo_train_and_enjoy_use_the_configs_env_kwargs(tmp_path):
+    from sb3_mpqdpg.zoo import with_config_env_kwargs
+
+    conf = str(CONFIGS / "mpqdpg_tracking.yml")
+    flags = ["--algo", "mpqdpg", "--env", "RemusTracking-RT2-v0", "--conf-file", conf]
+    assert with_config_env_kwargs(flags)[-3:] == ["--env-kwargs", "observation:'tracking'", "reward:'log'"]
+    mine = [*flags, "--env-kwargs", "reward:'paper'"]
+    assert with_config_env_kwargs(mine) == mine  # the command line's own --env-kwargs win
+    main(["train", *flags, "-n", "1100", "--log-folder", str(tmp_path / "logs"), "--seed", "0", "--eval-freq", "-1",
+          "--num-threads", "1", *TINY])  # fmt: skip
+    run = tmp_path / "logs" / "mpqdpg" / "RemusTracking-RT2-v0_1"
+    model = MPQDPG.load(run / "RemusTracking-RT2-v0.zip")
+    assert model.observation_space.shape == (19,)
+    saved = yaml.load(
+        (run / "RemusTracking-RT2-v0" / "args.yml").read_text(), Loader=yaml.UnsafeLoader
+    )  # as rl_zoo3 writes it
+    assert saved["env_kwargs"] == {"observation": "tracking", "reward": "log"}
+    # enjoy builds the env from args.yml: a 10-value observation would not fit the policy
+    main(["enjoy", "--algo", "mpqdpg", "--env", "RemusTracking-RT2-v0", "-f", str(tmp_path / "logs"), "--exp-id", "1",
+          "-n", "20", "--no-render", "--deterministic", "--num-threads", "1"])  # fmt: skip

@@ -28,7 +28,7 @@ from typing import Any
 
 import yaml
 
-from sb3_mpqdpg.experiments.runner import best_evaluated
+from sb3_mpqdpg.experiments.runner import best_evaluated, run_env_kwargs
 from sb3_mpqdpg.experiments.spec import RunConfig, Spec
 
 
@@ -97,7 +97,7 @@ def export_agent(spec: Spec, out: str | Path, variant: str, trajectory: str, to:
     path = folder / f"{cfg.env_id}.zip"
     save_policy_only(model, path)
     (folder / cfg.env_id / "config.yml").write_text(yaml.safe_dump({"normalize": False}))
-    (folder / cfg.env_id / "args.yml").write_text(yaml.safe_dump({"env_kwargs": cfg.env_kwargs or None}))
+    (folder / cfg.env_id / "args.yml").write_text(yaml.safe_dump({"env_kwargs": run_env_kwargs(cfg) or None}))
     state_file = cfg.folder(out) / "checkpoint" / "state.json"
     state = json.loads(state_file.read_text()) if state_file.exists() else {}
     source = {
@@ -130,7 +130,7 @@ def _replay(cfg: RunConfig, path: Path) -> dict[str, float]:
     from sb3_mpqdpg.experiments.runner import _algo_class
 
     agent = _algo_class(cfg.algo).load(path, device="cpu")
-    record = run_episode(agent, gym.make(cfg.env_id, **cfg.env_kwargs), seed=0, options=FIXED_STARTS[cfg.trajectory])
+    record = run_episode(agent, gym.make(cfg.env_id, **run_env_kwargs(cfg)), seed=0, options=FIXED_STARTS[cfg.trajectory])
     return {key: round(float(value), 3) for key, value in record.summary().items()}
 
 

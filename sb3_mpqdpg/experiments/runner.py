@@ -190,6 +190,13 @@ def _truncate_csv(path: Path, fields: list[str], last_episode: int) -> None:
         writer.writerows(rows)
 
 
+def run_env_kwargs(cfg: RunConfig) -> dict[str, Any]:
+    """The env options a run trains and is evaluated with: its zoo config's ``env_kwargs``, then the spec's over them."""
+    from sb3_mpqdpg.zoo import config_env_kwargs
+
+    return {**config_env_kwargs(cfg.conf, cfg.env_id), **cfg.env_kwargs}
+
+
 def eval_starts(cfg: RunConfig) -> list[dict | int]:
     """The fixed evaluation starts: with ``eval_seed`` S, ``reset(seed=S + i)`` (the classical
     controllers' starts for S = 0); without, RT1's paper start, then seeded random starts."""
@@ -358,12 +365,13 @@ def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild:
     _write_json(folder / "config.json", _recorded(cfg))
 
     algo = _algo_class(cfg.algo)
+    env_kwargs = run_env_kwargs(cfg)
     resumed = state["episodes"] > 0
     saved = _load_random_state(ckpt) if resumed else None
     if saved is not None:  # the training env as it was, reset to the episode the run goes on with
         env = saved["env"]
     else:
-        env = Monitor(gym.make(cfg.env_id, **cfg.env_kwargs))  # totals in the paper's units ...
+        env = Monitor(gym.make(cfg.env_id, **env_kwargs))  # totals in the paper's units ...
         if cfg.reward_scale != 1.0:  # ... whatever the algorithm learns from
             env = gym.wrappers.TransformReward(env, lambda r: cfg.reward_scale * r)
     steps_per_episode = env.unwrapped.episode_steps
@@ -381,7 +389,7 @@ def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild:
         n_actions = int(np.prod(env.action_space.shape))
         params = load_hyperparams(cfg.conf, cfg.env_id, n_actions, copy.deepcopy(cfg.hyperparams))
         model = algo("MlpPolicy", env, seed=cfg.seed, device="cpu", tensorboard_log=str(folder / "tensorboard"), **params)
-    eval_env = gym.make(cfg.env_id, **cfg.env_kwargs)
+    eval_env = gym.make(cfg.env_id, **env_kwargs)
     starts = eval_starts(cfg)
     best_file = folder / "best_eval.npz"
 

@@ -1,0 +1,35 @@
+# MPQ-DPG with the tracking formulation (ours): python -m sb3_mpqdpg.zoo train --algo mpqdpg --env RemusTracking-RT1-v0 --conf-file zoo_configs/mpqdpg_tracking.yml
+# The paper's hyper-parameters (zoo_configs/mpqdpg.yml; tests/test_zoo.py holds the two equal but for env_kwargs and
+# n_timesteps) on the env options of docs/environment.md, "The tracking formulation": the body-frame tracking
+# observation and the -log(1 + cost) training reward. Every total reported stays eq. (15)'s. The launcher passes
+# env_kwargs as rl_zoo3's --env-kwargs (saved in the run's args.yml, which enjoy and evaluate read back).
+RemusTracking-RT1-v0: &remus
+  env_kwargs:
+    observation: 'tracking'
+    reward: 'log'
+  n_timesteps: !!float 1.5e5        # 150 episodes x 1000 steps: the goal's budget
+  policy: 'MlpPolicy'
+  n_actors: 2                       # the paper runs n = m = 2..6
+  n_critics: 2
+  critic_selection: 'eabe'          # 'random' is the ablation of Fig. 7
+  learning_rate: !!float 1e-3       # critics
+  actor_learning_rate: !!float 1e-4
+  critic_weight_decay: 0.01
+  action_bounding: 'tanh'           # the paper's actor output; 'inverting-gradients' is ours (learns_better.yml)
+  gamma: 0.99
+  buffer_size: 10000
+  batch_size: 64
+  learning_starts: 64               # ours
+  train_freq: 1
+  gradient_steps: 1
+  noise_type: 'ornstein-uhlenbeck'  # theta 0.15
+  noise_std: 0.32
+  noise_dt: 1.0                     # ours (rl_zoo3's OU default would be 1e-2)
+  policy_kwargs: "dict(net_arch=[400, 300])"
+  callback:
+    - sb3_mpqdpg.callbacks.TrackingMetricsCallback
+    - sb3_mpqdpg.callbacks.TrackingEvalCallback:
+        eval_freq: 10000
+
+RemusTracking-RT2-v0: *remus
+RemusTracking-v0: *remus
