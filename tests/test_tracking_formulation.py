@@ -163,5 +163,5 @@ def test_evaluate_runs_a_saved_agent_on_its_own_env_options_beside_controllers_o
     plain.reset(seed=1)
     assert sum(plain.step(tau)[1] for tau in agent[1].tau) == pytest.approx(agent[1].total_reward, rel=1e-12)
     (folder / "RemusTracking-RT1-v0" / "args.yml").unlink()
-    with pytest.raises(ValueError, match="args.yml"):
+    with pytest.raises(ValueError, match=r"args\.yml"):
         evaluate([zip_path], "RemusTracking-RT1-v0", 1, 0, out=None)
