@@ -441,3 +441,22 @@ def test_denormals_are_flushed_only_while_learning():
     assert not flush_denormals_enabled()
     make(env="Pendulum-v1").learn(30, callback=Probe())
     assert all(seen) and not flush_denormals_enabled()
+
+
+@pytest.mark.parametrize("name", ["batch_size", "buffer_size"])
+@pytest.mark.parametrize("value", [0, -5, 2.5])
+def test_sizes_below_one_are_a_value_error_naming_the_argument(name, value):
+    with pytest.raises(ValueError, match=name):
+        MPQDPG("MlpPolicy", "Pendulum-v1", **{name: value})
+
+
+def test_loading_a_ddpg_zip_names_the_class_that_saved_it(tmp_path):
+    from stable_baselines3 import DDPG
+
+    DDPG("MlpPolicy", "Pendulum-v1", policy_kwargs={"net_arch": [8]}, device="cpu").save(tmp_path / "ddpg")
+    with pytest.raises(ValueError, match=r"stable_baselines3\.td3\.policies"):
+        MPQDPG.load(tmp_path / "ddpg.zip")
+    with pytest.raises(ValueError, match="not saved by MPQDPG"):
+        MPQDPG.load(str(tmp_path / "ddpg"))  # SB3's path without the suffix
+    MPQDPG("MlpPolicy", "Pendulum-v1", policy_kwargs={"net_arch": [8]}, device="cpu").save(tmp_path / "mine")
+    assert MPQDPG.load(tmp_path / "mine").n_actors == 2

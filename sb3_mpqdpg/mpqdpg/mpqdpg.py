@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+import os
 from typing import Any, ClassVar, NamedTuple, TypeVar
 
 import numpy as np
@@ -150,6 +151,9 @@ class MPQDPG(OffPolicyAlgorithm):
     ):
         n_actors, n_critics = check_ensemble_sizes(n_actors, n_critics)
         check_action_bounding(action_bounding)
+        for name, value in (("batch_size", batch_size), ("buffer_size", buffer_size)):
+            if not (isinstance(value, (int, np.integer)) and not isinstance(value, bool) and value >= 1):
+                raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
         if critic_selection not in CRITIC_SELECTIONS:
             raise ValueError(f"critic_selection must be one of {CRITIC_SELECTIONS}, got {critic_selection!r}")
         if isinstance(action_noise, str) and action_noise != "ornstein-uhlenbeck":
@@ -332,6 +336,17 @@ class MPQDPG(OffPolicyAlgorithm):
                 progress_bar=progress_bar,
             )
 
+    @classmethod
+    def load(cls, path, env=None, device="auto", custom_objects=None, print_system_info=False, force_reset=True, **kwargs):  # type: ignore[override]
+        """SB3's ``load``, after checking that ``path`` was saved by MPQ-DPG (a ``ValueError`` naming the
+        policy class that saved it otherwise: load a DDPG or TD3 zip with ``DDPG.load`` / ``TD3.load``)."""
+        saved_by = _not_saved_by_mpqdpg(path)
+        if saved_by is not None:
+            raise ValueError(f"{path} was not saved by MPQDPG: its policy class comes from {saved_by!r} "
+                             f"(load it with that algorithm's class, e.g. stable_baselines3.DDPG.load)")  # fmt: skip
+        return super().load(path, env=env, device=device, custom_objects=custom_objects,
+                            print_system_info=print_system_info, force_reset=force_reset, **kwargs)  # fmt: skip
+
     def _excluded_save_params(self) -> list[str]:
         return super()._excluded_save_params() + ["actor", "critic", "actor_lr_schedule"]  # noqa: RUF005
 
@@ -339,3 +354,21 @@ class MPQDPG(OffPolicyAlgorithm):
         optimizers = [f"policy.actor_optimizer_{i}" for i in range(self.n_actors)]
         optimizers += [f"policy.critic_optimizer_{j}" for j in range(self.n_critics)]
         return ["policy", *optimizers], []
+
+
+def _not_saved_by_mpqdpg(path) -> str | None:
+    """The policy class's module of a saved SB3 zip that lacks MPQ-DPG's ``n_actors`` (None where it has it,
+    or where the zip cannot be read so: SB3's own ``load`` reports that)."""
+    import json
+    import zipfile
+
+    if isinstance(path, (str, os.PathLike)) and not str(path).endswith(".zip") and os.path.exists(f"{path}.zip"):
+        path = f"{path}.zip"
+    try:
+        with zipfile.ZipFile(path) as archive:
+            data = json.loads(archive.read("data"))
+    except (OSError, KeyError, TypeError, ValueError, zipfile.BadZipFile):
+        return None
+    if "n_actors" in data:
+        return None
+    return str(data.get("policy_class", {}).get("__module__", "an unknown policy class"))
