@@ -1,7 +1,7 @@
 """The main job (``make demo``): train MPQ-DPG on the REMUS RT1 task, evaluate it and plot it.
 
-    python -m sb3_mpqdpg.demo [--timesteps 150000] [--trajectory RT1] [--n-actors 2] [--n-critics 2]
-                              [--out demo_output] [--seed 0] [--threads 1] [--resume]
+    python -m sb3_mpqdpg.demo [--timesteps 150000] [--trajectory RT1] [--conf zoo_configs/mpqdpg_tracking.yml]
+                              [--n-actors 2] [--n-critics 2] [--out demo_output] [--seed 0] [--threads 1] [--resume]
     python -m sb3_mpqdpg.demo --replay [--trajectory RT1] [--agents trained_agents] [--algo mpqdpg] [--exp-id 1]   # make demo MODE=replay
 
 ``--replay`` trains nothing: it loads the MPQ-DPG agent published in ``trained_agents/`` for the
@@ -9,7 +9,9 @@ trajectory (written by ``python -m sb3_mpqdpg.experiments export``; ``--algo ddp
 baseline's; ``--exp-id K`` an agent kept beside the published one, id 1), runs it from the fixed start
 below and writes ``OUT/replay_<trajectory>.png``, in seconds.
 
-Trains ``MPQDPG`` with the paper's hyper-parameters (a progress bar on the terminal, TensorBoard
+Trains ``MPQDPG`` with the hyper-parameters and env options of the zoo config ``--conf`` (by default
+``zoo_configs/mpqdpg_tracking.yml``: the paper's hyper-parameters on the tracking formulation, ours;
+``--conf zoo_configs/mpqdpg.yml`` for the paper's formulation) (a progress bar on the terminal, TensorBoard
 logs under ``OUT/tensorboard``; watch with ``tensorboard --logdir OUT/tensorboard``), saves the
 model to ``OUT/mpqdpg_<trajectory>.zip``, then runs the deterministic policy (no noise) for one
 episode from the paper's fixed start (eta = [16, -1, pi/3], phi = [1, 0.1, 0] on RT1; the centre of
@@ -29,12 +31,15 @@ from pathlib import Path
 
 import gymnasium as gym
 import torch as th
+import yaml
 from stable_baselines3.common.callbacks import CheckpointCallback
 
 import sb3_mpqdpg  # noqa: F401  (registers the env ids)
 from envs.trajectories import FIXED_STARTS
 from sb3_mpqdpg import MPQDPG
 from sb3_mpqdpg.evaluation import plot_episodes, run_episode
+
+DEFAULT_CONF = Path(__file__).resolve().parents[1] / "zoo_configs" / "mpqdpg_tracking.yml"
 
 
 def parse_args(argv=None) -> argparse.Namespace:
@@ -44,8 +49,10 @@ def parse_args(argv=None) -> argparse.Namespace:
                         help="torch threads (1: with 400-300 nets two threads are only ~13%% faster here, "
                              "and much slower when another process uses the CPU)")  # fmt: skip
     parser.add_argument("--trajectory", choices=sorted(FIXED_STARTS), default="RT1")
-    parser.add_argument("--n-actors", type=int, default=2)
-    parser.add_argument("--n-critics", type=int, default=2)
+    parser.add_argument("--conf", default=str(DEFAULT_CONF),
+                        help="zoo config whose hyper-parameters and env_kwargs to train with (default: the tracking formulation's)")  # fmt: skip
+    parser.add_argument("--n-actors", type=int, default=None, help="n (default: the config's)")
+    parser.add_argument("--n-critics", type=int, default=None, help="m (default: the config's)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--out", default="demo_output", help="output folder")
     parser.add_argument("--checkpoint-freq", type=int, default=20_000)
@@ -67,6 +74,8 @@ def parse_args(argv=None) -> argparse.Namespace:
         parser.error("--threads must be >= 1")
     if args.exp_id < 1:
         parser.error("--exp-id must be >= 1")
+    if not args.replay and not Path(args.conf).exists():
+        parser.error(f"--conf: no zoo config {args.conf}")
     return args
 
 
@@ -84,8 +93,6 @@ def evaluate_and_plot(model, env_id: str, trajectory: str, seed: int, label: str
 
 def replay(args: argparse.Namespace, out: Path) -> dict[str, float]:
     """Load the published agent for ``args.trajectory`` and run it once from the fixed start."""
-    import yaml
-
     from sb3_mpqdpg.evaluate import load_model
     from sb3_mpqdpg.experiments.export import AGENT_EXP_ID, find_agents
 
@@ -118,18 +125,24 @@ def main(argv=None) -> dict[str, float]:
     out.mkdir(parents=True, exist_ok=True)
     if args.replay:
         return replay(args, out)
+    from sb3_mpqdpg.zoo import config_env_kwargs, load_hyperparams
+
     env_id = f"RemusTracking-{args.trajectory}-v0"
+    env_kwargs = config_env_kwargs(args.conf, env_id)
+    overrides = {k: v for k, v in (("n_actors", args.n_actors), ("n_critics", args.n_critics)) if v is not None}
+    params = load_hyperparams(args.conf, env_id, 2, overrides)
     checkpoints = out / "checkpoints"
     saved = sorted(checkpoints.glob("mpqdpg_*_steps.zip"), key=lambda p: int(p.stem.split("_")[-2]))
     if args.resume and saved:
         print(f"resuming from {saved[-1]}")
-        model = MPQDPG.load(saved[-1], env=gym.make(env_id), tensorboard_log=str(out / "tensorboard"))
+        model = MPQDPG.load(saved[-1], env=gym.make(env_id, **env_kwargs), tensorboard_log=str(out / "tensorboard"))
         buffer = saved[-1].with_name(saved[-1].stem.replace("mpqdpg_", "mpqdpg_replay_buffer_") + ".pkl")
         if buffer.exists():
             model.load_replay_buffer(buffer)
     else:
-        model = MPQDPG("MlpPolicy", env_id, n_actors=args.n_actors, n_critics=args.n_critics, seed=args.seed,
-                       tensorboard_log=str(out / "tensorboard"), verbose=0)  # fmt: skip
+        print(f"training MPQ-DPG with {args.conf}" + (f", env options {env_kwargs}" if env_kwargs else ""))
+        model = MPQDPG("MlpPolicy", gym.make(env_id, **env_kwargs), seed=args.seed, tensorboard_log=str(out / "tensorboard"),
+                       verbose=0, **params)  # fmt: skip
     remaining = args.timesteps - model.num_timesteps
     start = time.perf_counter()
     if remaining > 0:
@@ -140,11 +153,14 @@ def main(argv=None) -> dict[str, float]:
     train_s = time.perf_counter() - start
     model_path = out / f"mpqdpg_{args.trajectory}.zip"
     model.save(model_path)
+    (out / model_path.stem).mkdir(exist_ok=True)  # its env options where evaluate and the zoo's enjoy look
+    (out / model_path.stem / "args.yml").write_text(yaml.safe_dump({"env_kwargs": env_kwargs or None}))
 
     print(f"trained {model.num_timesteps} steps in {train_s / 60:.1f} min; model saved to {model_path}")
-    record = evaluate_and_plot(model, env_id, args.trajectory, args.seed, f"MPQ-DPG n={args.n_actors}, m={args.n_critics}",
+    record = evaluate_and_plot(model, env_id, args.trajectory, args.seed, f"MPQ-DPG n={model.n_actors}, m={model.n_critics}",
                                out / f"demo_{args.trajectory}.png",
-                               f"{env_id} after {model.num_timesteps} training steps (deterministic policy, fixed start)")  # fmt: skip
+                               f"{env_id} after {model.num_timesteps} training steps (deterministic policy, fixed start)",
+                               env_kwargs)  # fmt: skip
     print(f"TensorBoard: tensorboard --logdir {out / 'tensorboard'}")
     return record.summary()
 

@@ -1,7 +1,14 @@
 """The main job runs, writes its outputs, and resumes from its last checkpoint."""
 
+from pathlib import Path
+
+import yaml
+
 from sb3_mpqdpg import MPQDPG
 from sb3_mpqdpg.demo import main
+from sb3_mpqdpg.evaluate import saved_env_kwargs
+
+PAPER_CONF = str(Path(__file__).resolve().parents[1] / "zoo_configs" / "mpqdpg.yml")
 
 
 def test_demo_trains_evaluates_and_resumes(tmp_path):
@@ -11,4 +18,15 @@ def test_demo_trains_evaluates_and_resumes(tmp_path):
     assert list((tmp_path / "tensorboard").rglob("events.out.tfevents.*"))
     assert sorted(p.name for p in (tmp_path / "checkpoints").glob("mpqdpg_*_steps.zip"))[-1] == "mpqdpg_300_steps.zip"
     main(["--timesteps", "450", "--out", str(tmp_path), "--checkpoint-freq", "100", "--resume"])
-    assert MPQDPG.load(tmp_path / "mpqdpg_RT1.zip").num_timesteps == 450
+    model = MPQDPG.load(tmp_path / "mpqdpg_RT1.zip")
+    assert model.num_timesteps == 450
+    # the default is the tracking formulation's config, and the model's env options are saved beside it
+    assert model.observation_space.shape == (19,)
+    assert saved_env_kwargs(tmp_path / "mpqdpg_RT1.zip") == {"observation": "tracking", "reward": "log"}
+
+
+def test_demo_with_the_paper_config_trains_on_the_paper_formulation(tmp_path):
+    main(["--timesteps", "200", "--out", str(tmp_path), "--conf", PAPER_CONF, "--n-actors", "3"])
+    model = MPQDPG.load(tmp_path / "mpqdpg_RT1.zip")
+    assert model.observation_space.shape == (10,) and model.n_actors == 3 and model.n_critics == 2
+    assert yaml.safe_load((tmp_path / "mpqdpg_RT1" / "args.yml").read_text()) == {"env_kwargs": None}
