@@ -38,8 +38,9 @@ benchmark: $(STAMP)
 	$(PY) benchmarks/env_step.py
 	$(PY) benchmarks/train_throughput.py
 
-# Rebuild docs/results/{publish,publish_1500,publish_2000,publish_2500,learns_better}_report.md, their figures, and the saturation of every
-# run's policy snapshots (docs/results/snapshots.md) from the runs under $(RESULTS), as they stand
+# Rebuild docs/results/{publish,publish_1500,publish_2000,publish_2500,learns_better}_report.md, their figures, the saturation of every
+# run's policy snapshots (docs/results/snapshots.md) and the tracking study's report and goal table (docs/results/tracking_{report,goal}.md)
+# from the runs under $(RESULTS), as they stand
 # (a run folder copied in from another spec, whose config.json names that spec, is read there only;
 # SPEC:NAME pairs: publish_1500.yml, publish_2000.yml and publish_2500.yml have publish.yml's name and runs, reported to
 # 1500 / 2000 / 2500 episodes).
@@ -66,6 +67,10 @@ results: $(STAMP)
 	    fi; \
 	    cat $$cache; echo; \
 	  done; } > docs/results/snapshots.md
+	$(PY) -m sb3_mpqdpg.experiments report experiments/tracking.yml --out $(RESULTS)/tracking \
+	  --figures docs/figures/tracking > docs/results/tracking_report.md
+	$(PY) -m sb3_mpqdpg.experiments goal experiments/tracking.yml --out $(RESULTS)/tracking \
+	  --figures docs/figures/tracking > docs/results/tracking_goal.md
 
 clean:
 	rm -rf $(VENV) runs demo_output *.egg-info

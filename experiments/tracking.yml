@@ -10,6 +10,8 @@
 # Levers, each against mpqdpg-n2 (the paper's hyper-parameters):
 # - cost10: cost_scale 10, so the log compresses costs above 0.1 per step instead of above 1: a steeper
 #   reward near the path, where a 0.4 m offset costs 0.16 a step.
+# - buffer100k: a replay buffer of 100 episodes instead of the paper's 10, against forgetting: the pilots'
+#   evaluations swung by 2x between checkpoints 25 episodes apart.
 name: tracking
 episodes: 150
 seeds: [0, 1]
@@ -22,3 +24,4 @@ env_kwargs: {observation: tracking, reward: log}
 variants:
   mpqdpg-n2: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml}
   mpqdpg-n2-cost10: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, env_kwargs: {cost_scale: 10}}
+  mpqdpg-n2-buffer100k: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {buffer_size: 100000}}
