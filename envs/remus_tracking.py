@@ -35,6 +35,8 @@ REWARDS = ("paper", "log")
 #: velocity / 2 m/s (RT1 starts at 2.36 m/s, RT2 moves at 0.8-1.3 m/s).
 TRACKING_VELOCITY_SCALES = (3.0, 1.0, 1.0)
 REFERENCE_SPEED_SCALE = 2.0
+#: metres of averaged error (``integral_time``) that map to 1 in the tracking observation (ours)
+INTEGRAL_SCALE = 1.0
 
 
 def _wrap_angle(angle: float) -> float:
@@ -84,6 +86,11 @@ class RemusTrackingEnv(gym.Env):
     :param reward: ``"paper"`` (eq. 15, the default) or ``"log"`` (ours): ``-log(1 + cost_scale * c_k)``
         with ``c_k = e_k' e_k + tau_k' H tau_k``, the paper's per-step cost.
     :param cost_scale: see ``reward="log"`` (default 1): costs above ``1 / cost_scale`` are compressed.
+    :param fine_scale: ours, tracking observation only: also give the error now divided by ``fine_scale``
+        metres (e.g. 0.5), for resolution near the path (None: off).
+    :param integral_time: ours, tracking observation only: also give the exponential average of the error
+        ``i_{k+1} = a i_k + (1 - a) (d(t_{k+1}) - p_{k+1})``, ``a = exp(-Ts / integral_time)``, ``i_0`` the
+        error at reset, in the body frame over 1 m: integral action for a steady offset (None: off).
     :param render_mode: ``"rgb_array"`` or ``"human"``.
 
     **Tracking observation** (``observation="tracking"``, ours; ``2 (1 + L) + 7`` values, L look-aheads,
@@ -106,6 +113,8 @@ class RemusTrackingEnv(gym.Env):
     lookahead: tuple[int, ...] = (1, 5, 10, 20, 30)
     position_scale: float = 5.0
     cost_scale: float = 1.0
+    fine_scale: float | None = None
+    integral_time: float | None = None
 
     def __init__(
         self,
@@ -126,6 +135,8 @@ class RemusTrackingEnv(gym.Env):
         position_scale: float = 5.0,
         reward: str = "paper",
         cost_scale: float = 1.0,
+        fine_scale: float | None = None,
+        integral_time: float | None = None,
     ):
         super().__init__()
         self._init_kwargs = dict(
@@ -133,9 +144,10 @@ class RemusTrackingEnv(gym.Env):
             max_rudder=max_rudder, initial_state_ranges=initial_state_ranges, position_bounds=position_bounds,
             integrator=integrator, substeps=substeps, coefficients=coefficients, render_mode=render_mode,
             observation=observation, lookahead=lookahead, position_scale=position_scale, reward=reward,
-            cost_scale=cost_scale,
+            cost_scale=cost_scale, fine_scale=fine_scale, integral_time=integral_time,
         )  # fmt: skip
         self._check_formulation(observation, lookahead, position_scale, reward, cost_scale)
+        self._check_precision_channels(fine_scale, integral_time)
         if not (isinstance(Ts, (int, float)) and math.isfinite(Ts) and Ts > 0):
             raise ValueError(f"Ts must be a positive finite number of seconds, got {Ts!r}")
         if not (isinstance(episode_steps, (int, np.integer)) and episode_steps >= 1):
@@ -184,6 +196,8 @@ class RemusTrackingEnv(gym.Env):
         self._obs_center = 0.5 * (self.obs_high + self.obs_low)
         self._obs_half = 0.5 * (self.obs_high - self.obs_low)
         n_obs = 10 if self.observation == "paper" else 2 * (1 + len(self.lookahead)) + 7
+        if self.observation == "tracking":
+            n_obs += 2 * (self.fine_scale is not None) + 2 * (self.integral_time is not None)
         self.observation_space = spaces.Box(-1.0, 1.0, shape=(n_obs,), dtype=np.float32)
 
         self._state: tuple[float, ...] = (0.0,) * 6
@@ -224,6 +238,16 @@ class RemusTrackingEnv(gym.Env):
         self.observation, self.reward_mode = observation, reward
         self.lookahead = tuple(int(j) for j in steps)
         self.position_scale, self.cost_scale = float(position_scale), float(cost_scale)
+
+    def _check_precision_channels(self, fine_scale, integral_time) -> None:
+        for name, value in (("fine_scale", fine_scale), ("integral_time", integral_time)):
+            if value is not None and not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be None (off) or a positive finite number, got {value!r}")
+            if value is not None and self.observation != "tracking":
+                raise ValueError(f"{name} is a channel of observation='tracking', got observation={self.observation!r}")
+        self.fine_scale = None if fine_scale is None else float(fine_scale)
+        self.integral_time = None if integral_time is None else float(integral_time)
+        self._integral = (0.0, 0.0)  # the error's exponential average, earth frame (integral_time)
 
     def _tabulate(self, reference: Trajectory, n: int) -> np.ndarray:
         table = np.empty((n, 2))
@@ -314,6 +338,12 @@ class RemusTrackingEnv(gym.Env):
         for j in (0, *self.lookahead):  # R(psi)' (d(t_{k+j}) - p), body frame
             dx, dy = ref[k + j][0] - x, ref[k + j][1] - y
             obs += [(c * dx + s * dy) / self.position_scale, (-s * dx + c * dy) / self.position_scale]
+        if self.fine_scale is not None:  # the error now again, at a finer scale: resolution near the path
+            dx, dy = ref[k][0] - x, ref[k][1] - y
+            obs += [(c * dx + s * dy) / self.fine_scale, (-s * dx + c * dy) / self.fine_scale]
+        if self.integral_time is not None:  # the error's average over ~integral_time, in the body frame
+            ix, iy = self._integral
+            obs += [(c * ix + s * iy) / INTEGRAL_SCALE, (-s * ix + c * iy) / INTEGRAL_SCALE]
         vx, vy = (ref[k + 1][0] - ref[k][0]) / self.Ts, (ref[k + 1][1] - ref[k][1]) / self.Ts
         obs += [(c * vx + s * vy) / REFERENCE_SPEED_SCALE, (-s * vx + c * vy) / REFERENCE_SPEED_SCALE]
         su, sv, sr = TRACKING_VELOCITY_SCALES
@@ -345,6 +375,7 @@ class RemusTrackingEnv(gym.Env):
         self._state = tuple(float(s) for s in state)
         self._k = 0
         self._path = [(self._state[0], self._state[1])]
+        self._integral = (float(self._ref[0][0] - self._state[0]), float(self._ref[0][1] - self._state[1]))
         error = np.array(self._state[:2]) - self._ref[0]
         info = {
             "t": 0.0,
@@ -392,6 +423,10 @@ class RemusTrackingEnv(gym.Env):
         )
         if finite:  # a non-finite state is never shown: the last finite one stays
             self._state = (new[0], new[1], _wrap_angle(new[2]), new[3], new[4], new[5])
+        if self.integral_time is not None:
+            a = math.exp(-self.Ts / self.integral_time)
+            ix, iy = self._integral
+            self._integral = (a * ix + (1.0 - a) * (xd - self._state[0]), a * iy + (1.0 - a) * (yd - self._state[1]))
         self._path.append((self._state[0], self._state[1]))
         state = np.array(self._state)
         info = {

@@ -12,6 +12,10 @@
 #   reward near the path, where a 0.4 m offset costs 0.16 a step.
 # - buffer100k: a replay buffer of 100 episodes instead of the paper's 10, against forgetting: the pilots'
 #   evaluations swung by 2x between checkpoints 25 episodes apart.
+# - fine0.5 and integral10: against the steady offset. An agent of cost10 at 100 episodes sat 0.29 m off the
+#   path on every one of the 20 starts after its transient (LOS-PID: 0.05 m), its cost's largest part. fine0.5
+#   gives the error now a second time over 0.5 m (resolution near the path); integral10 gives the error's
+#   exponential average over 10 s (integral action).
 name: tracking
 episodes: 150
 seeds: [0, 1]
@@ -25,3 +29,5 @@ variants:
   mpqdpg-n2: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml}
   mpqdpg-n2-cost10: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, env_kwargs: {cost_scale: 10}}
   mpqdpg-n2-buffer100k: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {buffer_size: 100000}}
+  mpqdpg-n2-fine0.5: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, env_kwargs: {fine_scale: 0.5}}
+  mpqdpg-n2-integral10: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, env_kwargs: {integral_time: 10.0}}

@@ -25,8 +25,8 @@ def test_checkers_pass_and_the_box_holds_19_values():
     assert RemusTrackingEnv("RT1", observation="tracking", lookahead=(1, 10)).observation_space.shape == (13,)
 
 
-@pytest.mark.parametrize("name", ["RT1", "RT2"])
-def test_observation_is_unchanged_when_the_whole_scene_is_translated_and_rotated(name):
+@pytest.mark.parametrize(("name", "channels"), [("RT1", {}), ("RT2", {}), ("RT1", {"fine_scale": 0.5, "integral_time": 10.0})])
+def test_observation_is_unchanged_when_the_whole_scene_is_translated_and_rotated(name, channels):
     theta, shift = 2.1, np.array([130.0, -75.0])
     rot = np.array([[math.cos(theta), -math.sin(theta)], [math.sin(theta), math.cos(theta)]])
     reference = PAPER_TASKS[name].reference
@@ -37,8 +37,8 @@ def test_observation_is_unchanged_when_the_whole_scene_is_translated_and_rotated
     start = {"eta": [15.3, 0.4, 1.2] if name == "RT1" else [-40.5, 0.6, 1.4], "phi": [1.2, 0.1, -0.05]}
     eta = np.asarray(start["eta"])
     start_moved = {"eta": [*(rot @ eta[:2] + shift), eta[2] + theta], "phi": start["phi"]}
-    env = RemusTrackingEnv(reference, observation="tracking")
-    env_moved = RemusTrackingEnv(moved, observation="tracking")
+    env = RemusTrackingEnv(reference, observation="tracking", **channels)
+    env_moved = RemusTrackingEnv(moved, observation="tracking", **channels)
     obs, _ = env.reset(options=start)
     obs_moved, _ = env_moved.reset(options=start_moved)
     differ = 0
@@ -123,6 +123,9 @@ def test_rt2_reference_velocity_feeds_forward():
         ({"position_scale": 0.0}, "position_scale"),
         ({"cost_scale": -1.0}, "cost_scale"),
         ({"cost_scale": math.inf}, "cost_scale"),
+        ({"observation": "tracking", "fine_scale": 0.0}, "fine_scale"),
+        ({"observation": "tracking", "integral_time": -2.0}, "integral_time"),
+        ({"integral_time": 10.0}, "integral_time"),  # a channel of the tracking observation only
     ],
 )
 def test_bad_formulation_arguments_name_themselves(kwargs, named):
@@ -165,3 +168,23 @@ def test_evaluate_runs_a_saved_agent_on_its_own_env_options_beside_controllers_o
     (folder / "RemusTracking-RT1-v0" / "args.yml").unlink()
     with pytest.raises(ValueError, match=r"args\.yml"):
         evaluate([zip_path], "RemusTracking-RT1-v0", 1, 0, out=None)
+
+
+def test_fine_and_integral_channels_by_hand():
+    env = RemusTrackingEnv("RT1", observation="tracking", lookahead=(1,), fine_scale=0.5, integral_time=2.0)
+    assert env.observation_space.shape == (2 * 2 + 7 + 2 + 2,)
+    obs, _ = env.reset(options={"eta": [15.2, 0.1, 1.5], "phi": [1.2, 0.0, 0.0]})
+    integral = rt1(0.0) - np.array([15.2, 0.1])
+    a = math.exp(-0.1 / 2.0)
+    for k, action in enumerate(_actions(30, seed=3)):
+        x, y, psi = env.state[:3]
+        c, s = math.cos(psi), math.sin(psi)
+        error = rt1(0.1 * k) - np.array([x, y])
+        np.testing.assert_allclose(
+            obs[4:6], np.clip([(c * error[0] + s * error[1]) / 0.5, (-s * error[0] + c * error[1]) / 0.5], -1, 1), atol=1e-6
+        )
+        np.testing.assert_allclose(
+            obs[6:8], np.clip([c * integral[0] + s * integral[1], -s * integral[0] + c * integral[1]], -1, 1), atol=1e-6
+        )
+        obs, *_ = env.step(action)
+        integral = a * integral + (1 - a) * (rt1(0.1 * (k + 1)) - env.state[:2])
