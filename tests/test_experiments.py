@@ -844,7 +844,7 @@ def test_what_git_keeps_of_a_results_folder_rebuilds_the_report_and_resumes_noth
 
 def test_a_run_stopped_and_resumed_twice_writes_what_an_uninterrupted_run_writes(tmp_path):
     """Bit for bit (but for the wall times): the checkpoint holds every random generator and the
-    training env, so where a session ends does not change a run's numbers; for DDPG and MPQ-DPG."""
+    training env, so where a run is stopped does not change its numbers; for DDPG and MPQ-DPG."""
     from sb3_mpqdpg.experiments import run_one
 
     spec = load_spec(write_spec(tmp_path, name="same", episodes=6, seeds="[0]", checkpoint_every=2))

@@ -26,7 +26,7 @@ Each run writes into its folder ``OUT/<trajectory>/<variant>/seed_<k>/``:
   ``fcntl`` is missing (Windows) or the filesystem ignores ``flock`` (some network mounts), runs
   are not locked.
 
-A run given a ``deadline`` (``run --time-limit``: a batch job's wall-time limit, a session's end)
+A run given a ``deadline`` (``run --time-limit``: a batch job's wall-time limit)
 stops at its first checkpoint past it, writing neither ``model.zip`` nor ``done.json``, and the spec's
 runs not started by then are left for the next ``run``.
 
