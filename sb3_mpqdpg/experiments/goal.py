@@ -99,8 +99,10 @@ def goal_table(rows: list[GoalRow], window: tuple[int, int] = GOAL_WINDOW) -> st
     return "\n".join(lines)
 
 
-def goal_figure(spec: Spec, out: Path, path: Path, controllers: str | Path = CONTROLLERS_FOLDER) -> Path:
-    """Each run's evaluations (cost, log axis) against LOS-PID's and NMPC's means, one panel per trajectory."""
+def goal_figure(spec: Spec, out: Path, path: Path, controllers: str | Path = CONTROLLERS_FOLDER,
+                window: tuple[int, int] = GOAL_WINDOW) -> Path:  # fmt: skip
+    """Each run's evaluations (cost, log axis) against LOS-PID's and NMPC's means, one panel per trajectory,
+    the goal's window shaded."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -120,6 +122,7 @@ def goal_figure(spec: Spec, out: Path, path: Path, controllers: str | Path = CON
             mean = controller_means(trajectory, controllers).get(name)
             if mean is not None:
                 ax.axhline(-mean, color=color, lw=1.5, ls="--", label=f"{name} mean {mean:.1f}")
+        ax.axvspan(*window, color="0.9", zorder=0, label=f"goal window {window[0]}-{window[1]}")
         ax.set_yscale("log")
         ax.set_xlabel("training episodes")
         ax.set_ylabel("cost (-total reward), mean of the 20 starts")
@@ -149,7 +152,7 @@ def goal_report(spec: Spec, out: Path, figures_folder: Path | None = None, windo
         lines.append(f"{trajectory}: " + ", ".join(f"{name} {mean:.1f}" for name, mean in sorted(means.items())))
     lines += ["", goal_table(goal_rows(spec, out, window, controllers), window)]
     if figures_folder is not None:
-        path = goal_figure(spec, out, Path(figures_folder) / "goal.png", controllers).resolve()
+        path = goal_figure(spec, out, Path(figures_folder) / "goal.png", controllers, window).resolve()
         docs = REPO_ROOT / "docs"  # a report under docs/results/ links its figure from there
         link = os.path.relpath(path, docs / "results") if path.is_relative_to(docs) else path.as_posix()
         lines += ["", f"![evaluations against the controllers]({link})"]
