@@ -16,6 +16,9 @@
 #   path on every one of the 20 starts after its transient (LOS-PID: 0.05 m), its cost's largest part. fine0.5
 #   gives the error now a second time over 0.5 m (resolution near the path); integral10 gives the error's
 #   exponential average over 10 s (integral action).
+# - ou0.16: the OU noise's sigma halved. With the paper's sigma 0.32, theta 0.15 and dt 1 the noise's stationary
+#   standard deviation is 0.32 / sqrt(2 * 0.15) = 0.58 of the action range: the buffer holds few transitions near
+#   the path with actions near the policy's, where a critic must resolve a 0.3 m offset.
 name: tracking
 episodes: 150
 seeds: [0, 1]
@@ -31,3 +34,4 @@ variants:
   mpqdpg-n2-buffer100k: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {buffer_size: 100000}}
   mpqdpg-n2-fine0.5: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, env_kwargs: {fine_scale: 0.5}}
   mpqdpg-n2-integral10: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, env_kwargs: {integral_time: 10.0}}
+  mpqdpg-n2-ou0.16: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {noise_std: 0.16}}
