@@ -19,6 +19,10 @@
 # - ou0.16: the OU noise's sigma halved. With the paper's sigma 0.32, theta 0.15 and dt 1 the noise's stationary
 #   standard deviation is 0.32 / sqrt(2 * 0.15) = 0.58 of the action range: the buffer holds few transitions near
 #   the path with actions near the policy's, where a critic must resolve a 0.3 m offset.
+# - avg1e-4: the deterministic policy acts with an exponential moving average of the actors' weights
+#   (MPQDPG(actor_averaging=1e-4), a time constant of ~10 episodes); training is that of mpqdpg-n2, to the
+#   bit. The reference's seed 0 scored -188.4 at 70 episodes, LOS-PID's level, and -793 at 100: its best
+#   policy tracks, its evaluations swing.
 name: tracking
 episodes: 150
 seeds: [0, 1]
@@ -35,3 +39,4 @@ variants:
   mpqdpg-n2-fine0.5: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, env_kwargs: {fine_scale: 0.5}}
   mpqdpg-n2-integral10: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, env_kwargs: {integral_time: 10.0}}
   mpqdpg-n2-ou0.16: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {noise_std: 0.16}}
+  mpqdpg-n2-avg1e-4: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001}}

@@ -460,3 +460,36 @@ def test_loading_a_ddpg_zip_names_the_class_that_saved_it(tmp_path):
         MPQDPG.load(str(tmp_path / "ddpg"))  # SB3's path without the suffix
     MPQDPG("MlpPolicy", "Pendulum-v1", policy_kwargs={"net_arch": [8]}, device="cpu").save(tmp_path / "mine")
     assert MPQDPG.load(tmp_path / "mine").n_actors == 2
+
+
+def test_actor_averaging_leaves_learning_unchanged_and_acts_with_the_weight_average(tmp_path):
+    kwargs = dict(policy_kwargs={"net_arch": [16]}, learning_starts=50, seed=3, device="cpu")
+    plain = MPQDPG("MlpPolicy", "Pendulum-v1", **kwargs).learn(300)  # each built and trained in turn: the seed
+    averaged = MPQDPG("MlpPolicy", "Pendulum-v1", actor_averaging=0.05, **kwargs).learn(300)  # sets numpy's global RNG
+    live = {k: v for k, v in averaged.policy.state_dict().items() if not k.startswith("actor_average.")}
+    for key, value in plain.policy.state_dict().items():  # the same actors and critics, bit for bit
+        assert th.equal(value, live[key]), key
+    obs = th.as_tensor(np.random.default_rng(0).uniform(-1, 1, (5, 3)), dtype=th.float32)
+    with th.no_grad():
+        mean_live = averaged.policy.actor(obs).mean(dim=0)
+        mean_avg = averaged.policy.actor_average(obs).mean(dim=0)
+    assert not th.allclose(mean_live, mean_avg)
+    deterministic, _ = averaged.predict(obs.numpy(), deterministic=True)
+    live_action, _ = averaged.predict(obs.numpy(), deterministic=False)
+    np.testing.assert_allclose(deterministic, averaged.policy.unscale_action(mean_avg.numpy()), rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(live_action, averaged.policy.unscale_action(mean_live.numpy()), rtol=1e-5, atol=1e-6)
+    # one update moves the average by tau towards the live weights
+    before = [w.clone() for w in averaged.policy.actor_average.stacked()]
+    averaged.policy.update_actor_average()
+    for b, a, w in zip(before, averaged.policy.actor_average.stacked(), averaged.policy.actor.stacked(), strict=True):
+        th.testing.assert_close(a, b + 0.05 * (w - b))
+    averaged.save(tmp_path / "averaged")
+    loaded = MPQDPG.load(tmp_path / "averaged")
+    assert loaded.actor_averaging == 0.05
+    np.testing.assert_allclose(
+        loaded.predict(obs.numpy(), deterministic=True)[0], averaged.predict(obs.numpy(), deterministic=True)[0]
+    )
+    assert MPQDPG("MlpPolicy", "Pendulum-v1", **kwargs).policy.actor_average is None  # the paper's policy has none
+    for bad in (0.0, 1.5, True, "0.1"):
+        with pytest.raises(ValueError, match="actor_averaging"):
+            MPQDPG("MlpPolicy", "Pendulum-v1", actor_averaging=bad, **kwargs)

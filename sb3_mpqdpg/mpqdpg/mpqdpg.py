@@ -21,6 +21,7 @@ from sb3_mpqdpg.mpqdpg.policies import (
     MlpPolicy,
     MPQDPGPolicy,
     check_action_bounding,
+    check_actor_averaging,
     check_ensemble_sizes,
 )
 
@@ -86,6 +87,11 @@ class MPQDPG(OffPolicyAlgorithm):
         layer, Fig. 3a) or ``"inverting-gradients"`` (*ours*, a lever against saturated actors: a
         linear output clipped where it acts, whose gradient is inverted at the bounds, Hausknecht and
         Stone 2016; see :class:`~sb3_mpqdpg.mpqdpg.policies.ActorNet`)
+    :param actor_averaging: *ours*, off (None) by default: a rate tau in (0, 1] for an exponential moving
+        average of every actor's weights, ``w_avg <- (1 - tau) w_avg + tau w`` after each gradient step,
+        with which the deterministic policy acts (``predict(..., deterministic=True)``: evaluation and
+        deployment); exploration and training use the live actors, so learning is unchanged (weight
+        averaging against a policy that swings between updates: Nikishin et al. 2018, after SWA)
     :param buffer_size: size of the replay buffer (10 000)
     :param learning_starts: steps of uniformly random actions before learning starts
         (*ours*: 64, the smallest number that fills one minibatch; the paper is silent)
@@ -129,6 +135,7 @@ class MPQDPG(OffPolicyAlgorithm):
         critic_selection: str = "eabe",
         critic_weight_decay: float = 1e-2,
         action_bounding: str = "tanh",
+        actor_averaging: float | None = None,
         buffer_size: int = 10_000,
         learning_starts: int = 64,
         batch_size: int = 64,
@@ -151,6 +158,7 @@ class MPQDPG(OffPolicyAlgorithm):
     ):
         n_actors, n_critics = check_ensemble_sizes(n_actors, n_critics)
         check_action_bounding(action_bounding)
+        check_actor_averaging(actor_averaging)
         for name, value in (("batch_size", batch_size), ("buffer_size", buffer_size)):
             if not (isinstance(value, (int, np.integer)) and not isinstance(value, bool) and value >= 1):
                 raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
@@ -192,6 +200,7 @@ class MPQDPG(OffPolicyAlgorithm):
         self.critic_selection = critic_selection
         self.critic_weight_decay = critic_weight_decay
         self.action_bounding = action_bounding
+        self.actor_averaging = actor_averaging
         self.flush_denormals = flush_denormals
         if _init_setup_model:
             self._setup_model()
@@ -206,6 +215,8 @@ class MPQDPG(OffPolicyAlgorithm):
             critic_weight_decay=self.critic_weight_decay,
             action_bounding=self.action_bounding,
         )
+        if self.actor_averaging is not None:  # absent (the paper's policy) unless asked for: old saves load as they were
+            self.policy_kwargs["actor_averaging"] = self.actor_averaging
         super()._setup_model()
         self._create_aliases()
         if isinstance(self.action_noise, str):
@@ -285,6 +296,7 @@ class MPQDPG(OffPolicyAlgorithm):
             for param, grad in zip(params, grads, strict=True):
                 param.grad = grad
             self.policy.actor_optimizers[a].step()
+            self.policy.update_actor_average()  # ours, actor_averaging (none without it)
             self.last_actor_index = a
 
             self.critic_selection_counts[c] += 1

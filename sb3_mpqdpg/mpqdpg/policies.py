@@ -67,6 +67,14 @@ def check_action_bounding(action_bounding: Any) -> str:
     return action_bounding
 
 
+def check_actor_averaging(actor_averaging: Any) -> float | None:
+    if actor_averaging is None:
+        return None
+    if isinstance(actor_averaging, bool) or not isinstance(actor_averaging, (int, float)) or not 0 < actor_averaging <= 1:
+        raise ValueError(f"actor_averaging must be None (off) or a rate in (0, 1], got {actor_averaging!r}")
+    return float(actor_averaging)
+
+
 def check_ensemble_sizes(n_actors: Any, n_critics: Any) -> tuple[int, int]:
     """``n_actors >= 1`` and ``n_critics >= 2`` (the MPQ target averages the other critics), as ints."""
     if not (isinstance(n_actors, (int, np.integer)) and n_actors >= 1):
@@ -254,6 +262,9 @@ class MPQDPGPolicy(BasePolicy):
     :param features_extractor_kwargs: its keyword arguments
     :param normalize_images: whether to divide image observations by 255
     :param optimizer_class: optimizer of every member (Adam, Appendix B)
+    :param actor_averaging: *ours*, None (the paper) or a rate tau in (0, 1]: keep an exponential moving
+        average of every actor's weights (updated after each gradient step) and act with it when
+        ``deterministic=True`` (evaluation), with the live actors otherwise (exploration)
     :param optimizer_kwargs: extra keyword arguments of every member's optimizer (with Adam,
         ``{"fused": True}`` by default: the same algorithm, a faster kernel)
     """
@@ -278,6 +289,7 @@ class MPQDPGPolicy(BasePolicy):
         normalize_images: bool = True,
         optimizer_class: type[th.optim.Optimizer] = th.optim.Adam,
         optimizer_kwargs: dict[str, Any] | None = None,
+        actor_averaging: float | None = None,
     ):
         super().__init__(
             observation_space,
@@ -310,6 +322,7 @@ class MPQDPGPolicy(BasePolicy):
         self.critic_weight_decay = critic_weight_decay
         self.action_bounding = check_action_bounding(action_bounding)
         self.actor_lr_schedule = actor_lr_schedule
+        self.actor_averaging = check_actor_averaging(actor_averaging)
         self._build(lr_schedule, actor_lr_schedule or lr_schedule, actor_arch, critic_arch)
 
     def _build(
@@ -327,6 +340,16 @@ class MPQDPGPolicy(BasePolicy):
         self.critic = CriticEnsemble(
             [CriticNet(features_dim, action_dim, critic_arch, self.activation_fn) for _ in range(self.n_critics)]
         )
+        # ours (actor_averaging): an exponential moving average of every actor's weights, which the
+        # deterministic policy uses; it is not trained and never feeds back into training
+        self.actor_average = None
+        if self.actor_averaging is not None:
+            self.actor_average = ActorEnsemble(
+                [ActorNet(features_dim, action_dim, actor_arch, self.activation_fn, self.action_bounding)
+                 for _ in range(self.n_actors)]
+            )  # fmt: skip
+            self.actor_average.load_state_dict(self.actor.state_dict())
+            self.actor_average.requires_grad_(False)
         self._mode_dependent = [m for m in self.modules() if m is not self and type(m) not in _MODE_FREE]
         # One optimizer per member; attribute names contain "optim" for SB3's save/load.
         self.actor_optimizers = []
@@ -358,6 +381,7 @@ class MPQDPGPolicy(BasePolicy):
                 normalize_images=self.normalize_images,
                 optimizer_class=self.optimizer_class,
                 optimizer_kwargs=self.optimizer_kwargs,
+                actor_averaging=self.actor_averaging,
             )
         )
         return data
@@ -381,8 +405,18 @@ class MPQDPGPolicy(BasePolicy):
         return self._predict(obs, deterministic=deterministic)
 
     def _predict(self, observation: PyTorchObs, deterministic: bool = True) -> th.Tensor:
-        # eq. (19): the average of the n actors (exploration noise is added by the algorithm)
-        return self.actor(self.features(observation)).mean(dim=0)
+        # eq. (19): the average of the n actors (exploration noise is added by the algorithm); with
+        # actor_averaging (ours) the deterministic policy is that of the actors' weight averages
+        actors = self.actor_average if deterministic and self.actor_average is not None else self.actor
+        return actors(self.features(observation)).mean(dim=0)
+
+    @th.no_grad()
+    def update_actor_average(self) -> None:
+        """One step of the weight average (``actor_averaging`` = tau): ``w_avg <- (1 - tau) w_avg + tau w``."""
+        if self.actor_average is None:
+            return
+        for average, weights in zip(self.actor_average.stacked(), self.actor.stacked(), strict=True):
+            average.lerp_(weights, self.actor_averaging)
 
 
 #: Module types whose forward pass does not depend on train/eval mode.
