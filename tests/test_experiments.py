@@ -1041,3 +1041,27 @@ def test_eval_seed_evaluates_on_the_controllers_starts_and_totals_stay_in_paper_
         spec_file.write_text(good.replace("eval_seed: 0", f"eval_seed: {bad}"))
         with pytest.raises(ValueError, match="eval_seed"):
             load_spec(spec_file)
+
+
+def test_a_run_with_actor_averaging_also_evaluates_its_live_actors(tmp_path):
+    spec_file = tmp_path / "avg.yml"
+    small = "{policy_kwargs: {net_arch: [8, 8]}, learning_starts: 30}"
+    spec_file.write_text(
+        "name: avg\nepisodes: 4\nseeds: [0]\ntrajectories: [RT1]\ncheckpoint_every: 2\neval_every: 2\n"
+        "eval_episodes: 2\neval_seed: 0\nenv_kwargs: {episode_steps: 40}\nvariants:\n"
+        f"  plain: {{algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {small}}}\n"
+        f"  avg: {{algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {small[:-1]}, actor_averaging: 0.01}}}}\n"
+    )
+    spec = load_spec(spec_file)
+    out = tmp_path / "out"
+    run_spec(spec, out, executor="serial")
+    plain, avg = (cfg.folder(out) for cfg in spec.runs())
+    assert not (plain / "eval_live.csv").exists()
+
+    # training is the same to the bit, so the averaged run's live actors score what the plain run's policy scores
+    def totals(folder):
+        return [row["total_reward"] for row in read_rows(folder / "episodes.csv")]
+
+    assert totals(avg) == totals(plain) and len(totals(avg)) == 4
+    assert read_rows(avg / "eval_live.csv") == read_rows(plain / "eval.csv")
+    assert read_rows(avg / "eval.csv") != read_rows(plain / "eval.csv")

@@ -65,6 +65,8 @@ from sb3_mpqdpg.experiments.spec import REPO_ROOT, RunConfig, Spec
 
 EPISODE_FIELDS = ["episode", "timesteps", "total_reward", "rms_error", "wall_time"]
 EVAL_FIELDS = ["episode", "timesteps", "eval_reward", "eval_rms_error"]
+#: with ``actor_averaging``, the live actors' evaluations beside eval.csv's (the weight average's), same starts
+LIVE_EVAL_FILE = "eval_live.csv"
 REBUILD_FOLDER = "rebuild"  # a run trained again from episode 0 to rebuild its checkpoint (run_one's rebuild)
 CHECKPOINT_FILES = ("model.zip", "replay_buffer.pkl")  # what checkpoint/ holds beside state.json ...
 RANDOM_STATE_FILE = "random_state.pkl"  # ... and this (none in checkpoints before 2026-12-15)
@@ -188,6 +190,17 @@ def _truncate_csv(path: Path, fields: list[str], last_episode: int) -> None:
         writer = csv.DictWriter(f, fieldnames=fields)
         writer.writeheader()
         writer.writerows(rows)
+
+
+class LivePolicy:
+    """A model whose deterministic policy is a weight average (``MPQDPG(actor_averaging=...)``), acting
+    with its live actors instead: ``predict(..., deterministic=False)``, which adds no noise."""
+
+    def __init__(self, model: Any):
+        self.model = model
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        return self.model.predict(observation, state, episode_start, deterministic=False)
 
 
 def run_env_kwargs(cfg: RunConfig) -> dict[str, Any]:
@@ -359,6 +372,8 @@ def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild:
     done_file.unlink(missing_ok=True)  # the spec may ask for more episodes: go on from the final checkpoint
     _truncate_csv(folder / "episodes.csv", EPISODE_FIELDS, state["episodes"])
     _truncate_csv(folder / "eval.csv", EVAL_FIELDS, state["episodes"])
+    if (folder / LIVE_EVAL_FILE).exists():
+        _truncate_csv(folder / LIVE_EVAL_FILE, EVAL_FIELDS, state["episodes"])
     for episode, path in find_snapshots(folder):  # taken after the checkpoint: to be taken again
         if episode > state["episodes"]:
             path.unlink()
@@ -454,6 +469,15 @@ def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild:
         def _evaluate(self, episode: int) -> None:
             records = [run_episode(self.model, eval_env, seed=s if isinstance(s, int) else 0,
                                    options=None if isinstance(s, int) else s) for s in starts]  # fmt: skip
+            if getattr(self.model, "actor_averaging", None) is not None:  # the live actors too, on the same starts
+                live = [run_episode(LivePolicy(self.model), eval_env, seed=s if isinstance(s, int) else 0,
+                                    options=None if isinstance(s, int) else s) for s in starts]  # fmt: skip
+                new = not (folder / LIVE_EVAL_FILE).exists()
+                with open(folder / LIVE_EVAL_FILE, "a", newline="") as f:
+                    if new:
+                        csv.writer(f).writerow(EVAL_FIELDS)
+                    csv.writer(f).writerow([episode, self.num_timesteps, float(np.mean([r.total_reward for r in live])),
+                                            float(np.mean([r.rms_error for r in live]))])  # fmt: skip
             reward = float(np.mean([r.total_reward for r in records]))
             with open(folder / "eval.csv", "a", newline="") as f:
                 csv.writer(f).writerow([episode, self.num_timesteps, reward, float(np.mean([r.rms_error for r in records]))])
