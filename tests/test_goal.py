@@ -41,6 +41,8 @@ def made(tmp_path):
            [[90, 0, -50.0, 0]] + [[e, 0, r, 0] for e, r in zip(range(100, 151, 10), [-500, -190, -180, -190, -185, -900], strict=True)])  # fmt: skip
     # seed 1: evaluated only to 60, before the window
     _write(out / "RT1/a/seed_1/eval.csv", header, [[e, 0, -1000.0 + e, 0] for e in range(10, 61, 10)])
+    # seed 1's live actors beside its weight average (actor_averaging)
+    _write(out / "RT1/a/seed_1/eval_live.csv", header, [[e, 0, -2000.0, 0] for e in range(10, 61, 10)])
     return load_spec(spec_file), out, controllers
 
 
@@ -53,7 +55,8 @@ def test_controller_means_are_read_from_the_table(made):
 
 def test_the_goal_is_the_median_over_the_window_not_the_best_evaluation(made):
     spec, out, controllers = made
-    first, second = goal_rows(spec, out, (100, 150), controllers)
+    first, second, live = goal_rows(spec, out, (100, 150), controllers)
+    assert live.run == "RT1/a/seed_1 (live actors)" and live.best == -2000.0 and live.episodes == 60
     assert (first.median, first.in_window, first.best, first.best_episode, first.last) == (-190.0, 6, -50.0, 90, -900.0)
     assert first.met and not first.beats_nmpc and first.ratio == pytest.approx(0.95)
     assert second.median is None and not second.met and second.episodes == 60

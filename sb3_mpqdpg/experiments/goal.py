@@ -17,7 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from sb3_mpqdpg.experiments.report import read_run_eval
+from sb3_mpqdpg.experiments.report import read_eval, read_run_eval
+from sb3_mpqdpg.experiments.runner import LIVE_EVAL_FILE
 from sb3_mpqdpg.experiments.spec import REPO_ROOT, Spec
 
 CONTROLLERS_FOLDER = REPO_ROOT / "docs" / "results"
@@ -67,19 +68,26 @@ class GoalRow:
 
 def goal_rows(spec: Spec, out: Path, window: tuple[int, int] = GOAL_WINDOW,
               controllers: str | Path = CONTROLLERS_FOLDER) -> list[GoalRow]:  # fmt: skip
-    """One :class:`GoalRow` per run of ``spec`` with at least one evaluation."""
+    """One :class:`GoalRow` per run of ``spec`` with at least one evaluation, and one more, named
+    ``<run> (live actors)``, for a run with ``actor_averaging`` that evaluated its live actors too."""
     means = {t: controller_means(t, controllers) for t in spec.trajectories}
     rows = []
     for cfg in spec.runs():
-        episodes, rewards = read_run_eval(cfg, Path(out))
-        if len(episodes) == 0:
-            continue
-        inside = (episodes >= window[0]) & (episodes <= window[1])
-        best = int(np.argmax(rewards))
-        rows.append(GoalRow(cfg.name, cfg.trajectory, int(episodes[-1]),
-                            float(np.median(rewards[inside])) if inside.any() else None, int(inside.sum()),
-                            float(rewards[best]), int(episodes[best]), float(rewards[-1]),
-                            means[cfg.trajectory]["los-pid"], means[cfg.trajectory].get("nmpc")))  # fmt: skip
+        curves = [(cfg.name, read_run_eval(cfg, Path(out)))]
+        live = cfg.folder(Path(out)) / LIVE_EVAL_FILE
+        if live.exists():
+            episodes, rewards = read_eval(cfg.folder(Path(out)), LIVE_EVAL_FILE)
+            keep = episodes <= cfg.episodes
+            curves.append((f"{cfg.name} (live actors)", (episodes[keep], rewards[keep])))
+        for name, (episodes, rewards) in curves:
+            if len(episodes) == 0:
+                continue
+            inside = (episodes >= window[0]) & (episodes <= window[1])
+            best = int(np.argmax(rewards))
+            rows.append(GoalRow(name, cfg.trajectory, int(episodes[-1]),
+                                float(np.median(rewards[inside])) if inside.any() else None, int(inside.sum()),
+                                float(rewards[best]), int(episodes[best]), float(rewards[-1]),
+                                means[cfg.trajectory]["los-pid"], means[cfg.trajectory].get("nmpc")))  # fmt: skip
     return rows
 
 

@@ -70,8 +70,8 @@ def read_rewards(folder: Path) -> np.ndarray:
         return np.array([float(r["total_reward"]) for r in csv.DictReader(f)])
 
 
-def read_eval(folder: Path) -> tuple[np.ndarray, np.ndarray]:
-    path = folder / "eval.csv"
+def read_eval(folder: Path, name: str = "eval.csv") -> tuple[np.ndarray, np.ndarray]:
+    path = folder / name
     if not path.exists():
         return np.zeros(0), np.zeros(0)
     with open(path, newline="") as f:
