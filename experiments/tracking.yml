@@ -22,7 +22,9 @@
 # - avg1e-4: the deterministic policy acts with an exponential moving average of the actors' weights
 #   (MPQDPG(actor_averaging=1e-4), a time constant of ~10 episodes); training is that of mpqdpg-n2, to the
 #   bit. The reference's seed 0 scored -188.4 at 70 episodes, LOS-PID's level, and -793 at 100: its best
-#   policy tracks, its evaluations swing.
+#   policy tracks, its evaluations swing. A run with actor_averaging also evaluates its live actors
+#   (eval_live.csv): mpqdpg-n2's evaluations again, on the same seed.
+# - fine0.5-avg1e-4: the two together.
 name: tracking
 episodes: 150
 seeds: [0, 1]
@@ -40,3 +42,5 @@ variants:
   mpqdpg-n2-integral10: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, env_kwargs: {integral_time: 10.0}}
   mpqdpg-n2-ou0.16: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {noise_std: 0.16}}
   mpqdpg-n2-avg1e-4: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001}}
+  mpqdpg-n2-fine0.5-avg1e-4:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001}, env_kwargs: {fine_scale: 0.5}}
