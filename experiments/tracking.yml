@@ -24,7 +24,9 @@
 #   bit. The reference's seed 0 scored -188.4 at 70 episodes, LOS-PID's level, and -793 at 100: its best
 #   policy tracks, its evaluations swing. A run with actor_averaging also evaluates its live actors
 #   (eval_live.csv): mpqdpg-n2's evaluations again, on the same seed.
-# - fine0.5-avg1e-4: the two together.
+# - fine0.5-avg1e-4: the two together; stopped at 100 episodes on seed 1, whose live actors (fine0.5's
+#   training) had not come below -1.6e4 by then.
+# The chosen configuration, avg1e-4, runs on RT2 and on a third seed.
 name: tracking
 episodes: 150
 seeds: [0, 1]
@@ -41,6 +43,7 @@ variants:
   mpqdpg-n2-fine0.5: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, env_kwargs: {fine_scale: 0.5}}
   mpqdpg-n2-integral10: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, env_kwargs: {integral_time: 10.0}}
   mpqdpg-n2-ou0.16: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {noise_std: 0.16}}
-  mpqdpg-n2-avg1e-4: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001}}
+  mpqdpg-n2-avg1e-4:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n2-fine0.5-avg1e-4:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001}, env_kwargs: {fine_scale: 0.5}}

@@ -151,6 +151,7 @@ def test_tracking_config_is_the_paper_config_on_the_tracking_env():
     tracking, paper = block("mpqdpg_tracking.yml"), block("mpqdpg.yml")
     assert tracking.pop("env_kwargs") == {"observation": "tracking", "reward": "log"}
     assert tracking.pop("n_timesteps") == 150_000  # the goal's 150 episodes
+    assert tracking.pop("actor_averaging") == 1e-4  # ours: experiments/tracking.yml's chosen lever
     paper.pop("n_timesteps")
     assert tracking == paper
     assert block("mpqdpg_tracking.yml", "RemusTracking-RT2-v0") == block("mpqdpg_tracking.yml")

@@ -1,8 +1,10 @@
 # MPQ-DPG with the tracking formulation (ours): python -m sb3_mpqdpg.zoo train --algo mpqdpg --env RemusTracking-RT1-v0 --conf-file zoo_configs/mpqdpg_tracking.yml
-# The paper's hyper-parameters (zoo_configs/mpqdpg.yml; tests/test_zoo.py holds the two equal but for env_kwargs and
-# n_timesteps) on the env options of docs/environment.md, "The tracking formulation": the body-frame tracking
-# observation and the -log(1 + cost) training reward. Every total reported stays eq. (15)'s. The launcher passes
-# env_kwargs as rl_zoo3's --env-kwargs (saved in the run's args.yml, which enjoy and evaluate read back).
+# The paper's hyper-parameters (zoo_configs/mpqdpg.yml; tests/test_zoo.py holds the two equal but for env_kwargs,
+# n_timesteps and actor_averaging) on the env options of docs/environment.md, "The tracking formulation": the
+# body-frame tracking observation and the -log(1 + cost) training reward; the deterministic policy acts with the
+# actors' weight average (actor_averaging, docs/mpqdpg.md), chosen by experiments/tracking.yml. Every total reported
+# stays eq. (15)'s. The launcher passes env_kwargs as rl_zoo3's --env-kwargs (saved in the run's args.yml, which
+# enjoy and evaluate read back).
 RemusTracking-RT1-v0: &remus
   env_kwargs:
     observation: 'tracking'
@@ -16,6 +18,7 @@ RemusTracking-RT1-v0: &remus
   actor_learning_rate: !!float 1e-4
   critic_weight_decay: 0.01
   action_bounding: 'tanh'           # the paper's actor output; 'inverting-gradients' is ours (learns_better.yml)
+  actor_averaging: !!float 1e-4     # ours: the deterministic policy's weight average (tracking.yml: avg1e-4)
   gamma: 0.99
   buffer_size: 10000
   batch_size: 64
