@@ -16,6 +16,7 @@ eval_episodes: 20
 eval_seed: 0
 variants:
   a: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml}
+  b: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, trajectories: [RT2], seeds: [0]}
 """
 
 
@@ -34,6 +35,9 @@ def made(tmp_path):
     controllers = tmp_path / "controllers"
     _write(controllers / "controllers_RT1" / "summary.csv", ["controller", "episode", "total_reward"],
            [["los-pid", 0, -100.0], ["los-pid", 1, -300.0], ["nmpc", 0, -150.0], ["nmpc", 1, -150.0]])  # fmt: skip
+    _write(
+        controllers / "controllers_RT2" / "summary.csv", ["controller", "episode", "total_reward"], [["los-pid", 0, -600.0]]
+    )
     out = tmp_path / "out"
     header = ["episode", "timesteps", "eval_reward", "eval_rms_error"]
     # seed 0: median of 100..150 is -190 (better than LOS-PID's -200, not NMPC's -150); one lucky -50 at 90
@@ -41,6 +45,8 @@ def made(tmp_path):
            [[90, 0, -50.0, 0]] + [[e, 0, r, 0] for e, r in zip(range(100, 151, 10), [-500, -190, -180, -190, -185, -900], strict=True)])  # fmt: skip
     # seed 1: evaluated only to 60, before the window
     _write(out / "RT1/a/seed_1/eval.csv", header, [[e, 0, -1000.0 + e, 0] for e in range(10, 61, 10)])
+    # a variant of its own trajectory, RT2
+    _write(out / "RT2/b/seed_0/eval.csv", header, [[e, 0, -500.0, 0] for e in range(100, 151, 10)])
     # seed 1's live actors beside its weight average (actor_averaging)
     _write(out / "RT1/a/seed_1/eval_live.csv", header, [[e, 0, -2000.0, 0] for e in range(10, 61, 10)])
     return load_spec(spec_file), out, controllers
@@ -49,13 +55,15 @@ def made(tmp_path):
 def test_controller_means_are_read_from_the_table(made):
     _, _, controllers = made
     assert controller_means("RT1", controllers) == {"los-pid": -200.0, "nmpc": -150.0}
-    with pytest.raises(ValueError, match="controllers_RT2"):
-        controller_means("RT2", controllers)
+    assert controller_means("RT2", controllers) == {"los-pid": -600.0}
+    with pytest.raises(ValueError, match="controllers_RT3"):
+        controller_means("RT3", controllers)
 
 
 def test_the_goal_is_the_median_over_the_window_not_the_best_evaluation(made):
     spec, out, controllers = made
-    first, second, live = goal_rows(spec, out, (100, 150), controllers)
+    first, second, live, rt2 = goal_rows(spec, out, (100, 150), controllers)
+    assert rt2.run == "RT2/b/seed_0" and rt2.met and rt2.los_pid == -600.0 and rt2.nmpc is None
     assert live.run == "RT1/a/seed_1 (live actors)" and live.best == -2000.0 and live.episodes == 60
     assert (first.median, first.in_window, first.best, first.best_episode, first.last) == (-190.0, 6, -50.0, 90, -900.0)
     assert first.met and not first.beats_nmpc and first.ratio == pytest.approx(0.95)
@@ -70,6 +78,7 @@ def test_goal_report_shows_every_seed_and_needs_the_controllers_starts(made, tmp
     assert "| RT1/a/seed_0 | 150 | -190.0 (6) | 0.95 | yes | no | -50.0 (90) | -900.0 |" in text
     assert "| RT1/a/seed_1 | 60 | - (0) | - | - | - |" in text
     assert (tmp_path / "figures" / "goal.png").stat().st_size > 10_000
+    assert "RT2: los-pid -600.0" in text
     spec.eval_seed = None
     with pytest.raises(ValueError, match="eval_seed"):
         goal_report(spec, out, controllers=controllers)

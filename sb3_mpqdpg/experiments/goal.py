@@ -70,7 +70,7 @@ def goal_rows(spec: Spec, out: Path, window: tuple[int, int] = GOAL_WINDOW,
               controllers: str | Path = CONTROLLERS_FOLDER) -> list[GoalRow]:  # fmt: skip
     """One :class:`GoalRow` per run of ``spec`` with at least one evaluation, and one more, named
     ``<run> (live actors)``, for a run with ``actor_averaging`` that evaluated its live actors too."""
-    means = {t: controller_means(t, controllers) for t in spec.trajectories}
+    means = {t: controller_means(t, controllers) for t in _trajectories(spec)}
     rows = []
     for cfg in spec.runs():
         curves = [(cfg.name, read_run_eval(cfg, Path(out)))]
@@ -89,6 +89,11 @@ def goal_rows(spec: Spec, out: Path, window: tuple[int, int] = GOAL_WINDOW,
                                 float(rewards[best]), int(episodes[best]), float(rewards[-1]),
                                 means[cfg.trajectory]["los-pid"], means[cfg.trajectory].get("nmpc")))  # fmt: skip
     return rows
+
+
+def _trajectories(spec: Spec) -> list[str]:
+    """Every trajectory a run of the spec trains on (a variant may add its own), in order."""
+    return list(dict.fromkeys(cfg.trajectory for cfg in spec.runs()))
 
 
 def _number(x: float | None, digits: int = 1) -> str:
@@ -116,10 +121,11 @@ def goal_figure(spec: Spec, out: Path, path: Path, controllers: str | Path = CON
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, len(spec.trajectories), figsize=(6.5 * len(spec.trajectories), 4.2), squeeze=False)
+    trajectories = _trajectories(spec)
+    fig, axes = plt.subplots(1, len(trajectories), figsize=(6.5 * len(trajectories), 4.2), squeeze=False)
     variants = list(spec.variants)
     styles = ["-", "--", ":", "-."]
-    for ax, trajectory in zip(axes[0], spec.trajectories, strict=True):
+    for ax, trajectory in zip(axes[0], trajectories, strict=True):
         for cfg in (c for c in spec.runs() if c.trajectory == trajectory):
             episodes, rewards = read_run_eval(cfg, Path(out))
             if len(episodes):
@@ -155,7 +161,7 @@ def goal_report(spec: Spec, out: Path, figures_folder: Path | None = None, windo
              f"evaluations (mean total reward, eq. (15), over reset(seed=0..19)); the goal holds when the median of "
              f"those in episodes {window[0]}-{window[1]} beats LOS-PID's mean. x LOS-PID is that median's cost over "
              f"LOS-PID's (below 1: better).", ""]  # fmt: skip
-    for trajectory in spec.trajectories:
+    for trajectory in _trajectories(spec):
         means = controller_means(trajectory, controllers)
         lines.append(f"{trajectory}: " + ", ".join(f"{name} {mean:.1f}" for name, mean in sorted(means.items())))
     lines += ["", goal_table(goal_rows(spec, out, window, controllers), window)]
