@@ -179,7 +179,7 @@ def evaluate(specs: list[str], env_id: str, episodes: int, seed: int, start: dic
             writer.writerows(rows)
         if plot:
             figure = plot_episodes({name: recs[0] for name, recs in results.items()}, out / f"{env_id}.png",
-                                   title=f"{env_id}: first episode (seed {seed})")  # fmt: skip
+                                   title=f"{env_id}: " + (f"first episode (seed {seed})" if start is None else "fixed start"))  # fmt: skip
             print(f"figure: {figure}")
         print(f"per-episode results: {out / 'summary.csv'}; table: {out / 'table.txt'}")
     return results
