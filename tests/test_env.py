@@ -200,3 +200,21 @@ def test_sb3_ddpg_runs_on_the_registered_id():
 
     model = DDPG("MlpPolicy", "RemusTracking-RT1-v0", learning_starts=20, policy_kwargs={"net_arch": [8]})
     model.learn(60)
+
+
+def test_vectorised_envs_with_the_module_id_form():
+    """``make_vec_env("envs:RemusTracking-RT1-v0")`` imports the package that registers the id, also in
+    SubprocVecEnv's worker processes, and the envs keep their options."""
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import SubprocVecEnv
+
+    kwargs = {"observation": "tracking", "episode_steps": 20}
+    vec = make_vec_env("envs:RemusTracking-RT1-v0", n_envs=2, seed=0, env_kwargs=kwargs, vec_env_cls=SubprocVecEnv)
+    try:
+        obs = vec.reset()
+        assert obs.shape == (2, 19) and not np.allclose(obs[0], obs[1])  # two seeds, two starts
+        for _ in range(20):
+            obs, rewards, dones, infos = vec.step(np.zeros((2, 2), dtype=np.float32))
+        assert dones.all() and all("paper_reward" in info for info in infos)  # 20 steps: truncated together
+    finally:
+        vec.close()
