@@ -214,7 +214,7 @@ def test_vectorised_envs_with_the_module_id_form():
         obs = vec.reset()
         assert obs.shape == (2, 19) and not np.allclose(obs[0], obs[1])  # two seeds, two starts
         for _ in range(20):
-            obs, rewards, dones, infos = vec.step(np.zeros((2, 2), dtype=np.float32))
+            obs, _rewards, dones, infos = vec.step(np.zeros((2, 2), dtype=np.float32))
         assert dones.all() and all("paper_reward" in info for info in infos)  # 20 steps: truncated together
     finally:
         vec.close()
