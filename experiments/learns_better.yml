@@ -1,4 +1,4 @@
-# One change at a time against the paper-faithful MPQ-DPG n = 2 and DDPG, on RT1 (issue 6: any configuration
+# One change at a time against the paper-faithful MPQ-DPG n = 2 and DDPG, on RT1 (any configuration
 # that learns better is reported beside the paper-faithful one, never instead of it), each measured:
 # - reward scale 0.01: per-step rewards reach -800 far from the path, so Q values near -8e4 must be
 #   learned from a last layer initialised at +-3e-3 (the totals stay reported in the paper's units);

@@ -1,4 +1,4 @@
-# The runs docs/results.md publishes (issue 6): 3 seeds x {DDPG, MPQ-DPG n = 2, n = 4} x {RT1, RT2},
+# The runs docs/results.md publishes: 3 seeds x {DDPG, MPQ-DPG n = 2, n = 4} x {RT1, RT2},
 # plus the EABE ablation for n = 2 on RT1. `episodes` comes from experiments/pilot.yml (RT1, seed 0):
 # DDPG's curve read flat from about episode 300, MPQ-DPG n = 2's from about 800 (the report's
 # flattening table at 1000 episodes; docs/results.md). Runs whose curve has not flattened by then go
