@@ -4,7 +4,7 @@
 
 Both envs are made with ``gym.make`` (the usual wrappers included), stepped with a fixed random
 action, reset when an episode ends; repeats alternate between the two and the median is reported.
-Target (issue 2): RemusTracking >= 0.5x Pendulum with the default integrator.
+Target: RemusTracking >= 0.5x Pendulum with the default integrator.
 """
 
 import argparse

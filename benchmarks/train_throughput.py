@@ -6,7 +6,7 @@ RemusTracking-RT1-v0, 400-300 networks, batch 64, buffer 10 000, one update per 
 MPQDPG with n = m = 2, 4, 6 and SB3's DDPG and TD3 with the same networks. All models are built
 first and warmed up past ``learning_starts``; then the repeats alternate between the models
 (``learn(steps)`` each), with the same torch thread count and denormals flushed for every side.
-The median of the repeats is reported with its ratio to DDPG. Issue 3's targets on CPU:
+The median of the repeats is reported with its ratio to DDPG. The targets on CPU:
 n = m = 2 >= 1.0x DDPG, n = m = 4 >= 0.75x, n = m = 6 >= 0.6x.
 
 SB3's DDPG and TD3 use plain Adam; MPQDPG uses the fused Adam kernel by default. The row
