@@ -36,9 +36,9 @@ import torch as th
 
 import sb3_mpqdpg  # noqa: F401  (registers the env ids)
 from envs.trajectories import FIXED_STARTS, PAPER_FIXED_START
-from sb3_mpqdpg.evaluate import load_model, parse_start, split_label
+from sb3_mpqdpg.evaluate import env_kwargs_of, load_model, parse_start, split_label
 from sb3_mpqdpg.evaluation import run_episode
-from sb3_mpqdpg.experiments.runner import find_snapshots, write_text_atomic
+from sb3_mpqdpg.experiments.runner import find_snapshots, recorded_config, run_env_kwargs, write_text_atomic
 from sb3_mpqdpg.mpqdpg.mpqdpg import SATURATION_LEVEL
 
 
@@ -70,11 +70,13 @@ def saturation_rows(outputs: np.ndarray, level: float = SATURATION_LEVEL) -> lis
     return rows
 
 
-def diagnose(spec: str, env_id: str, start: dict | None, samples: int, seed: int) -> dict[str, list[dict[str, Any]]]:
+def diagnose(spec: str, env_id: str, start: dict | None, samples: int, seed: int,
+             env_kwargs: dict[str, Any] | None = None) -> dict[str, list[dict[str, Any]]]:  # fmt: skip
     """The saturation rows of one saved model (``[algo:]path.zip``) on its own episode and on uniform
-    random observations."""
+    random observations, on the env options it was trained with (``env_kwargs``; by default those
+    saved beside it, as ``evaluate`` reads them)."""
     model = load_model(spec)
-    env = gym.make(env_id)
+    env = gym.make(env_id, **(env_kwargs_of(spec) if env_kwargs is None else env_kwargs))
     record = run_episode(model, env, seed=seed, options=start)
     space = env.observation_space
     rng = np.random.default_rng(seed)
@@ -137,23 +139,23 @@ def over_training(
         raise ValueError(f"{run_folder} is not an experiment run folder (no config.json)")
     if update_cache and start != "fixed":
         raise ValueError(f"update_cache keeps the reading from the fixed start only, got start={start!r}")
-    config = json.loads(config_file.read_text())
+    config = recorded_config(run_folder)
     snapshots = find_snapshots(run_folder)
     cached = _cached_rows(run_folder) if update_cache else {}
     if not snapshots and not cached:
         raise ValueError(f"{run_folder} has no snapshots/episode_<k>.zip (run its spec with snapshot_every > 0)")
-    env_id = f"RemusTracking-{config['trajectory']}-v0"
+    env_id, env_kwargs = config.env_id, run_env_kwargs(config)
     where = "the fixed start" if start == "fixed" else "a random start" if start is None else f"{start}"
     if start == "fixed":
-        start = FIXED_STARTS.get(config["trajectory"], PAPER_FIXED_START)
-    lines = [f"### {config['trajectory']} / {config['variant']} / seed {config['seed']}", "",
+        start = FIXED_STARTS.get(config.trajectory, PAPER_FIXED_START)
+    lines = [f"### {config.trajectory} / {config.variant} / seed {config.seed}", "",
              f"(own episode from {where}; saturated: actor output beyond +-{SATURATION_LEVEL})", "",
              "| episode | actors' saturation, thrust/rudder % (per actor) | policy rudder range |", "|---|---|---|"]  # fmt: skip
     table = {episode: line for episode, (line, _) in cached.items()}
     for episode, path in snapshots:
         if episode in cached and path.stat().st_mtime <= cached[episode][1]:
             continue  # read already, and not taken again since
-        rows = diagnose(f"{config['algo']}:{path}", env_id, start, samples, seed)["own episode"]
+        rows = diagnose(f"{config.algo}:{path}", env_id, start, samples, seed, env_kwargs)["own episode"]
         actors = ", ".join(f"{100 * r['saturated'][0]:.0f}/{100 * r['saturated'][1]:.0f}" for r in rows[:-1] or rows)
         policy = rows[-1]
         table[episode] = f"| {episode} | {actors} | [{policy['low'][1]:+.2f}, {policy['high'][1]:+.2f}] |"

@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import dataclasses
 import math
 from pathlib import Path
 from typing import Any
@@ -65,8 +64,6 @@ def load_model(spec: str) -> Any:
 
 def saved_env_kwargs(path: str | Path) -> dict[str, Any]:
     """The env options a saved model was trained with, from beside it (``{}`` where nothing is saved)."""
-    import json
-
     import yaml
 
     path = Path(path if str(path).endswith(".zip") else f"{path}.zip")
@@ -74,23 +71,18 @@ def saved_env_kwargs(path: str | Path) -> dict[str, Any]:
     if args.exists():
         loaded = yaml.load(args.read_text(), Loader=yaml.UnsafeLoader) or {}  # rl_zoo3 writes an OrderedDict
         return dict(loaded.get("env_kwargs") or {})
-    config = path.parent / "config.json"  # an experiment run's folder (model.zip, best_model.zip)
-    if config.exists():
-        from sb3_mpqdpg.experiments.runner import run_env_kwargs
-        from sb3_mpqdpg.experiments.spec import REPO_ROOT, RunConfig
+    if (path.parent / "config.json").exists():  # an experiment run's folder (model.zip, best_model.zip)
+        from sb3_mpqdpg.experiments.runner import recorded_config, run_env_kwargs
 
-        recorded = json.loads(config.read_text())
-        fields = set(RunConfig.__dataclass_fields__)
-        cfg = RunConfig(**{k: v for k, v in recorded.items() if k in fields})
-        conf = Path(cfg.conf) if Path(cfg.conf).is_absolute() else REPO_ROOT / cfg.conf
-        return run_env_kwargs(dataclasses.replace(cfg, conf=str(conf)))
+        return run_env_kwargs(recorded_config(path.parent))
     return {}
 
 
 def env_kwargs_of(spec: str) -> dict[str, Any]:
     """What ``gym.make`` needs besides the env id for a CONTROLLER: a saved model's own options, or none."""
-    path = split_algo(split_label(spec)[1])[1]
-    if split_label(spec)[1] in CONTROLLERS or not (Path(path).exists() or Path(path + ".zip").exists()):
+    unlabelled = split_label(spec)[1]
+    path = split_algo(unlabelled)[1]
+    if unlabelled in CONTROLLERS or not (Path(path).exists() or Path(path + ".zip").exists()):
         return {}
     return saved_env_kwargs(path)
 

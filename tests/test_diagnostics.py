@@ -56,3 +56,12 @@ def test_bad_arguments(tmp_path, capsys):
     with pytest.raises(SystemExit):
         main(["--snapshots", str(tmp_path)])
     assert "not an experiment run folder" in capsys.readouterr().err
+
+
+def test_an_agent_is_diagnosed_on_the_env_options_it_was_trained_with(tmp_path):
+    from pathlib import Path
+
+    agent = Path(__file__).resolve().parents[1] / "trained_agents/mpqdpg/RemusTracking-RT1-v0_1/RemusTracking-RT1-v0.zip"
+    (rows,) = [v for k, v in main([str(agent), "--env", "RemusTracking-RT1-v0", "--samples", "10"]).items()]
+    own = rows["own episode"]
+    assert [r["who"] for r in own] == ["actor 0", "actor 1", "policy (mean of actors)"]  # its 19-value observation fitted

@@ -183,6 +183,14 @@ def _recorded(cfg: RunConfig) -> dict:
     return data
 
 
+def recorded_config(folder: str | Path) -> RunConfig:
+    """The :class:`RunConfig` a run's ``config.json`` keeps (:func:`_recorded`'s inverse: a repository-relative
+    zoo config made absolute again)."""
+    recorded = json.loads((Path(folder) / "config.json").read_text())
+    cfg = RunConfig(**{k: v for k, v in recorded.items() if k in RunConfig.__dataclass_fields__})
+    return replace(cfg, conf=str(Path(cfg.conf) if Path(cfg.conf).is_absolute() else REPO_ROOT / cfg.conf))
+
+
 def _truncate_csv(path: Path, fields: list[str], last_episode: int) -> None:
     """Keep the header and the rows up to ``last_episode`` (those covered by the checkpoint)."""
     rows = read_rows_upto(path, last_episode)
