@@ -159,6 +159,8 @@ class RemusTrackingEnv(gym.Env):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
         self.Ts = float(Ts)
+        # the error average's decay per control period (integral_time): exp(-Ts / integral_time)
+        self._integral_decay = None if self.integral_time is None else math.exp(-self.Ts / self.integral_time)
         self.episode_steps = int(episode_steps)
         self.integrator = integrator
         self.substeps = int(substeps)
@@ -333,19 +335,21 @@ class RemusTrackingEnv(gym.Env):
     def _tracking_observation(self, k: int) -> np.ndarray:
         x, y, psi, u, v, r = self._state
         c, s = math.cos(psi), math.sin(psi)
+
+        def body(ex: float, ey: float, scale: float) -> list[float]:  # R(psi)' [ex, ey] / scale
+            return [(c * ex + s * ey) / scale, (-s * ex + c * ey) / scale]
+
         ref = self._ref_list
-        obs = []
-        for j in (0, *self.lookahead):  # R(psi)' (d(t_{k+j}) - p), body frame
-            dx, dy = ref[k + j][0] - x, ref[k + j][1] - y
-            obs += [(c * dx + s * dy) / self.position_scale, (-s * dx + c * dy) / self.position_scale]
+        now = body(ref[k][0] - x, ref[k][1] - y, 1.0)  # R(psi)' (d(t_k) - p), in metres
+        obs = [now[0] / self.position_scale, now[1] / self.position_scale]
+        for j in self.lookahead:  # R(psi)' (d(t_{k+j}) - p)
+            obs += body(ref[k + j][0] - x, ref[k + j][1] - y, self.position_scale)
         if self.fine_scale is not None:  # the error now again, at a finer scale: resolution near the path
-            dx, dy = ref[k][0] - x, ref[k][1] - y
-            obs += [(c * dx + s * dy) / self.fine_scale, (-s * dx + c * dy) / self.fine_scale]
-        if self.integral_time is not None:  # the error's average over ~integral_time, in the body frame
-            ix, iy = self._integral
-            obs += [(c * ix + s * iy) / INTEGRAL_SCALE, (-s * ix + c * iy) / INTEGRAL_SCALE]
+            obs += [now[0] / self.fine_scale, now[1] / self.fine_scale]
+        if self.integral_time is not None:  # the error's average over ~integral_time
+            obs += body(*self._integral, INTEGRAL_SCALE)
         vx, vy = (ref[k + 1][0] - ref[k][0]) / self.Ts, (ref[k + 1][1] - ref[k][1]) / self.Ts
-        obs += [(c * vx + s * vy) / REFERENCE_SPEED_SCALE, (-s * vx + c * vy) / REFERENCE_SPEED_SCALE]
+        obs += body(vx, vy, REFERENCE_SPEED_SCALE)
         su, sv, sr = TRACKING_VELOCITY_SCALES
         relative = psi - math.atan2(vy, vx) if vx or vy else 0.0
         obs += [u / su, v / sv, r / sr, math.cos(relative), math.sin(relative)]
@@ -424,7 +428,7 @@ class RemusTrackingEnv(gym.Env):
         if finite:  # a non-finite state is never shown: the last finite one stays
             self._state = (new[0], new[1], _wrap_angle(new[2]), new[3], new[4], new[5])
         if self.integral_time is not None:
-            a = math.exp(-self.Ts / self.integral_time)
+            a = self._integral_decay
             ix, iy = self._integral
             self._integral = (a * ix + (1.0 - a) * (xd - self._state[0]), a * iy + (1.0 - a) * (yd - self._state[1]))
         self._path.append((self._state[0], self._state[1]))

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sb3_mpqdpg.experiments.report import read_eval, read_run_eval
+from sb3_mpqdpg.experiments.report import read_run_eval
 from sb3_mpqdpg.experiments.runner import LIVE_EVAL_FILE
 from sb3_mpqdpg.experiments.spec import REPO_ROOT, Spec
 
@@ -73,12 +73,10 @@ def goal_rows(spec: Spec, out: Path, window: tuple[int, int] = GOAL_WINDOW,
     means = {t: controller_means(t, controllers) for t in _trajectories(spec)}
     rows = []
     for cfg in spec.runs():
-        curves = [(cfg.name, read_run_eval(cfg, Path(out)))]
-        live = cfg.folder(Path(out)) / LIVE_EVAL_FILE
-        if live.exists():
-            episodes, rewards = read_eval(cfg.folder(Path(out)), LIVE_EVAL_FILE)
-            keep = episodes <= cfg.episodes
-            curves.append((f"{cfg.name} (live actors)", (episodes[keep], rewards[keep])))
+        curves = [
+            (cfg.name, read_run_eval(cfg, Path(out))),
+            (f"{cfg.name} (live actors)", read_run_eval(cfg, Path(out), name=LIVE_EVAL_FILE)),
+        ]  # none without averaging
         for name, (episodes, rewards) in curves:
             if len(episodes) == 0:
                 continue

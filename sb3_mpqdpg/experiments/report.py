@@ -79,11 +79,12 @@ def read_eval(folder: Path, name: str = "eval.csv") -> tuple[np.ndarray, np.ndar
     return np.array([int(r["episode"]) for r in rows]), np.array([float(r["eval_reward"]) for r in rows])
 
 
-def read_run_eval(cfg: RunConfig, out: Path, upto: int | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`read_eval` of a run, cut to its spec's episodes (``cfg.episodes``): a run carried further by a
-    longer spec (``publish_1500.yml``) is read to the shorter spec's end in that spec's report; ``upto``
-    cuts it shorter (a row's episodes, where the row is cut to its shortest seed)."""
-    episodes, rewards = read_eval(cfg.folder(out))
+def read_run_eval(cfg: RunConfig, out: Path, upto: int | None = None, name: str = "eval.csv") -> tuple[np.ndarray, np.ndarray]:
+    """:func:`read_eval` of a run (its ``name``: ``eval.csv``, or ``eval_live.csv``), cut to its spec's episodes
+    (``cfg.episodes``): a run carried further by a longer spec (``publish_1500.yml``) is read to the shorter
+    spec's end in that spec's report; ``upto`` cuts it shorter (a row's episodes, where the row is cut to its
+    shortest seed)."""
+    episodes, rewards = read_eval(cfg.folder(out), name)
     keep = episodes <= (cfg.episodes if upto is None else min(cfg.episodes, upto))
     return episodes[keep], rewards[keep]
 

@@ -474,21 +474,23 @@ def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild:
             _write_checkpoint(self.model, state, ckpt)
             self.checkpointed_timesteps = self.num_timesteps
 
-        def _evaluate(self, episode: int) -> None:
-            records = [run_episode(self.model, eval_env, seed=s if isinstance(s, int) else 0,
+        def _evaluate_into(self, name: str, policy, episode: int) -> list:
+            """``policy`` from every start; its mean total reward and RMS error appended to ``name``."""
+            records = [run_episode(policy, eval_env, seed=s if isinstance(s, int) else 0,
                                    options=None if isinstance(s, int) else s) for s in starts]  # fmt: skip
+            new = not (folder / name).exists()
+            with open(folder / name, "a", newline="") as f:
+                if new:
+                    csv.writer(f).writerow(EVAL_FIELDS)
+                csv.writer(f).writerow([episode, self.num_timesteps, float(np.mean([r.total_reward for r in records])),
+                                        float(np.mean([r.rms_error for r in records]))])  # fmt: skip
+            return records
+
+        def _evaluate(self, episode: int) -> None:
             if getattr(self.model, "actor_averaging", None) is not None:  # the live actors too, on the same starts
-                live = [run_episode(LivePolicy(self.model), eval_env, seed=s if isinstance(s, int) else 0,
-                                    options=None if isinstance(s, int) else s) for s in starts]  # fmt: skip
-                new = not (folder / LIVE_EVAL_FILE).exists()
-                with open(folder / LIVE_EVAL_FILE, "a", newline="") as f:
-                    if new:
-                        csv.writer(f).writerow(EVAL_FIELDS)
-                    csv.writer(f).writerow([episode, self.num_timesteps, float(np.mean([r.total_reward for r in live])),
-                                            float(np.mean([r.rms_error for r in live]))])  # fmt: skip
+                self._evaluate_into(LIVE_EVAL_FILE, LivePolicy(self.model), episode)
+            records = self._evaluate_into("eval.csv", self.model, episode)
             reward = float(np.mean([r.total_reward for r in records]))
-            with open(folder / "eval.csv", "a", newline="") as f:
-                csv.writer(f).writerow([episode, self.num_timesteps, reward, float(np.mean([r.rms_error for r in records]))])
             self.logger.record("experiment/eval_reward", reward)
             if reward > self.best:
                 self.best = reward
