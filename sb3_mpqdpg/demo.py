@@ -129,19 +129,20 @@ def main(argv=None) -> dict[str, float]:
 
     env_id = f"RemusTracking-{args.trajectory}-v0"
     env_kwargs = config_env_kwargs(args.conf, env_id)
+    env = gym.make(env_id, **env_kwargs)
     overrides = {k: v for k, v in (("n_actors", args.n_actors), ("n_critics", args.n_critics)) if v is not None}
-    params = load_hyperparams(args.conf, env_id, 2, overrides)
+    params = load_hyperparams(args.conf, env_id, env.action_space.shape[0], overrides)
     checkpoints = out / "checkpoints"
     saved = sorted(checkpoints.glob("mpqdpg_*_steps.zip"), key=lambda p: int(p.stem.split("_")[-2]))
     if args.resume and saved:
         print(f"resuming from {saved[-1]}")
-        model = MPQDPG.load(saved[-1], env=gym.make(env_id, **env_kwargs), tensorboard_log=str(out / "tensorboard"))
+        model = MPQDPG.load(saved[-1], env=env, tensorboard_log=str(out / "tensorboard"))
         buffer = saved[-1].with_name(saved[-1].stem.replace("mpqdpg_", "mpqdpg_replay_buffer_") + ".pkl")
         if buffer.exists():
             model.load_replay_buffer(buffer)
     else:
         print(f"training MPQ-DPG with {args.conf}" + (f", env options {env_kwargs}" if env_kwargs else ""))
-        model = MPQDPG("MlpPolicy", gym.make(env_id, **env_kwargs), seed=args.seed, tensorboard_log=str(out / "tensorboard"),
+        model = MPQDPG("MlpPolicy", env, seed=args.seed, tensorboard_log=str(out / "tensorboard"),
                        verbose=0, **params)  # fmt: skip
     remaining = args.timesteps - model.num_timesteps
     start = time.perf_counter()
