@@ -28,9 +28,10 @@ def test_no_tracked_file_is_larger_than_5_mb():
     assert not too_big, f"tracked files over 5 MiB (keep checkpoints out of git): {too_big}"
 
 
-def test_no_random_state_or_policy_snapshot_is_tracked_under_experiments_results():
+def test_no_model_replay_buffer_or_random_state_is_tracked_under_experiments_results():
     names = [p.relative_to(ROOT).as_posix() for p in _tracked_files()]
     results = [n for n in names if n.startswith("experiments/results/")]
     assert any(n.endswith("episodes.csv") for n in results), "the runs' CSVs are what git keeps"
-    forbidden = [n for n in results if n.endswith("random_state.pkl") or ("/snapshots/" in n and n.endswith(".zip"))]
+    # models, snapshots and checkpoints are .zip, replay buffers and random states .pkl (the folder's .gitignore)
+    forbidden = [n for n in results if n.endswith((".zip", ".pkl"))]
     assert not forbidden, f"run state tracked by git: {forbidden}"

@@ -1,19 +1,19 @@
 spec: publish
-variant: mpqdpg-n2
+variant: mpqdpg-n4
 algo: mpqdpg
 conf: mpqdpg.yml
 hyperparams:
-  n_actors: 2
-  n_critics: 2
+  n_actors: 4
+  n_critics: 4
 reward_scale: 1.0
 trajectory: RT1
-seed: 2
-episode: 910
-timesteps: 910000
-eval_reward: -10968.927388815908
+seed: 1
+episode: 1460
+timesteps: 1460000
+eval_reward: -2869.073716760411
 eval_episodes: 3
-run_episodes_so_far: 1000
+run_episodes_so_far: 1500
 fixed_start_replay:
-  total_reward: -14069.094
-  rms_error: 3.601
-  max_error: 11.972
+  total_reward: -3220.412
+  rms_error: 1.674
+  max_error: 3.779

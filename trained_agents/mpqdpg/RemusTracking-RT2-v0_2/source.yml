@@ -8,12 +8,12 @@ hyperparams:
 reward_scale: 1.0
 trajectory: RT2
 seed: 0
-episode: 950
-timesteps: 950000
-eval_reward: -92211.19367117295
+episode: 1890
+timesteps: 1890000
+eval_reward: -3949.725596425753
 eval_episodes: 3
-run_episodes_so_far: 1000
+run_episodes_so_far: 2000
 fixed_start_replay:
-  total_reward: -90724.304
-  rms_error: 9.467
-  max_error: 20.545
+  total_reward: -3875.858
+  rms_error: 1.956
+  max_error: 3.599

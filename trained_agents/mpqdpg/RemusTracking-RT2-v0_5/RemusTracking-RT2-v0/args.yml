@@ -1,1 +1,0 @@
-env_kwargs: null
