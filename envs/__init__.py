@@ -1,20 +1,37 @@
 """REMUS AUV trajectory-tracking environments (Shi et al., MPQ-DPG, IEEE TNNLS).
 
 Importing this package registers ``RemusTracking-v0`` (keyword ``trajectory``, default ``"RT1"``),
-``RemusTracking-RT1-v0`` and ``RemusTracking-RT2-v0`` with Gymnasium.
+``RemusTracking-RT1-v0`` and ``RemusTracking-RT2-v0`` with Gymnasium, and ours, ``RemusTracking-Random-v0``
+(``trajectory="random"``, ``observation="tracking"``: a new reference at every reset).
 """
 
 from gymnasium.envs.registration import register, registry
 
 from envs.remus import MAX_RUDDER, MAX_THRUST, RemusCoefficients, integrate, saturate, state_derivative
 from envs.remus_tracking import RemusTrackingEnv
-from envs.trajectories import FIXED_STARTS, PAPER_FIXED_START, PAPER_TASKS, InitialStateRanges, rt1, rt2
+from envs.trajectories import (
+    FIXED_STARTS,
+    PAPER_FIXED_START,
+    PAPER_TASKS,
+    RANDOM_FAMILIES,
+    InitialStateRanges,
+    RandomReference,
+    draw_reference,
+    rt1,
+    rt2,
+)
 
-ENV_IDS = ("RemusTracking-v0", "RemusTracking-RT1-v0", "RemusTracking-RT2-v0")
+ENV_IDS = ("RemusTracking-v0", "RemusTracking-RT1-v0", "RemusTracking-RT2-v0", "RemusTracking-Random-v0")
+_KWARGS = (
+    {"trajectory": "RT1"},
+    {"trajectory": "RT1"},
+    {"trajectory": "RT2"},
+    {"trajectory": "random", "observation": "tracking"},
+)
 
-for _env_id, _trajectory in zip(ENV_IDS, ("RT1", "RT1", "RT2"), strict=True):
+for _env_id, _kwargs in zip(ENV_IDS, _KWARGS, strict=True):
     if _env_id not in registry:
-        register(id=_env_id, entry_point="envs.remus_tracking:RemusTrackingEnv", kwargs={"trajectory": _trajectory})
+        register(id=_env_id, entry_point="envs.remus_tracking:RemusTrackingEnv", kwargs=_kwargs)
 
 __all__ = [
     "ENV_IDS",
@@ -23,9 +40,12 @@ __all__ = [
     "MAX_THRUST",
     "PAPER_FIXED_START",
     "PAPER_TASKS",
+    "RANDOM_FAMILIES",
     "InitialStateRanges",
+    "RandomReference",
     "RemusCoefficients",
     "RemusTrackingEnv",
+    "draw_reference",
     "integrate",
     "rt1",
     "rt2",

@@ -15,7 +15,16 @@ import numpy as np
 from gymnasium import spaces
 
 from envs.remus import INTEGRATORS, MAX_RUDDER, MAX_THRUST, RemusCoefficients, _integrate
-from envs.trajectories import PAPER_TASKS, InitialStateRanges, TrackingTask, Trajectory
+from envs.trajectories import (
+    PAPER_TASKS,
+    RANDOM_FAMILIES,
+    InitialStateRanges,
+    TrackingTask,
+    Trajectory,
+    check_random_families,
+    draw_reference,
+    random_start_ranges,
+)
 
 #: Normalisation bounds of (u, v, r), ours: u covers +-7.3 m/s (top speed at +-86 N), v and r
 #: cover the steady full-rudder turn at full thrust (v ~ 0.37 m/s, r ~ -1.0 rad/s) twice over.
@@ -37,6 +46,9 @@ TRACKING_VELOCITY_SCALES = (3.0, 1.0, 1.0)
 REFERENCE_SPEED_SCALE = 2.0
 #: metres of averaged error (``integral_time``) that map to 1 in the tracking observation (ours)
 INTEGRAL_SCALE = 1.0
+#: ``trajectory="random"``: the normalisation box the paper's observation would need (it is refused there),
+#: kept for rendering and for :meth:`RemusTrackingEnv.normalize_observation`: 2 m/s for 100 s from the origin.
+RANDOM_POSITION_BOUNDS = ((-250.0, 250.0), (-250.0, 250.0))
 
 
 def _wrap_angle(angle: float) -> float:
@@ -62,7 +74,11 @@ class RemusTrackingEnv(gym.Env):
     ``tracking_error`` (``e_k``, the error the reward charged) and ``tracking_error_norm``,
     ``tau`` (the saturated input applied) and ``diverged``.
 
-    :param trajectory: ``"RT1"``, ``"RT2"`` or a callable ``d(t) -> [x_d, y_d]``.
+    :param trajectory: ``"RT1"``, ``"RT2"``, a callable ``d(t) -> [x_d, y_d]``, or ``"random"`` (ours,
+        ``observation="tracking"`` only): a new reference drawn at every reset with ``self.np_random``
+        (:func:`envs.trajectories.draw_reference`: circles and spirals of radius 8-25 m, sines and straight
+        lines, 0.5-2 m/s, radius of curvature >= 8 m, any direction), the start ``d(0) +- 1 m`` with the
+        heading within pi/4 of the reference's direction and the paper's (u, v, r) ranges.
     :param Ts: control period in seconds (the paper: 0.1).
     :param episode_steps: control periods per episode (the paper: 1000).
     :param H: control weight of eq. (15): a scalar ``h`` (``H = h I``) or a symmetric positive
@@ -91,6 +107,8 @@ class RemusTrackingEnv(gym.Env):
     :param integral_time: ours, tracking observation only: also give the exponential average of the error
         ``i_{k+1} = a i_k + (1 - a) (d(t_{k+1}) - p_{k+1})``, ``a = exp(-Ts / integral_time)``, ``i_0`` the
         error at reset, in the body frame over 1 m: integral action for a steady offset (None: off).
+    :param random_families: ``trajectory="random"``: the families drawn from, any of
+        ``("circle", "spiral", "sine", "line")`` (all by default).
     :param render_mode: ``"rgb_array"`` or ``"human"``.
 
     **Tracking observation** (``observation="tracking"``, ours; ``2 (1 + L) + 7`` values, L look-aheads,
@@ -115,6 +133,8 @@ class RemusTrackingEnv(gym.Env):
     cost_scale: float = 1.0
     fine_scale: float | None = None
     integral_time: float | None = None
+    random_families: tuple[str, ...] = RANDOM_FAMILIES
+    _random_reference: bool = False
 
     def __init__(
         self,
@@ -137,6 +157,7 @@ class RemusTrackingEnv(gym.Env):
         cost_scale: float = 1.0,
         fine_scale: float | None = None,
         integral_time: float | None = None,
+        random_families: tuple[str, ...] | list[str] = RANDOM_FAMILIES,
     ):
         super().__init__()
         self._init_kwargs = dict(
@@ -144,10 +165,17 @@ class RemusTrackingEnv(gym.Env):
             max_rudder=max_rudder, initial_state_ranges=initial_state_ranges, position_bounds=position_bounds,
             integrator=integrator, substeps=substeps, coefficients=coefficients, render_mode=render_mode,
             observation=observation, lookahead=lookahead, position_scale=position_scale, reward=reward,
-            cost_scale=cost_scale, fine_scale=fine_scale, integral_time=integral_time,
+            cost_scale=cost_scale, fine_scale=fine_scale, integral_time=integral_time, random_families=random_families,
         )  # fmt: skip
         self._check_formulation(observation, lookahead, position_scale, reward, cost_scale)
         self._check_precision_channels(fine_scale, integral_time)
+        self.random_families = check_random_families(random_families)
+        self._random_reference = isinstance(trajectory, str) and trajectory == "random"
+        if self._random_reference and self.observation != "tracking":
+            raise ValueError(
+                "trajectory='random' needs observation='tracking': the paper's observation (eq. 11) gives absolute "
+                f"positions normalised over one trajectory's box, got observation={self.observation!r}"
+            )
         if not (isinstance(Ts, (int, float)) and math.isfinite(Ts) and Ts > 0):
             raise ValueError(f"Ts must be a positive finite number of seconds, got {Ts!r}")
         if not (isinstance(episode_steps, (int, np.integer)) and episode_steps >= 1):
@@ -182,14 +210,10 @@ class RemusTrackingEnv(gym.Env):
 
         task = self._resolve_task(trajectory, initial_state_ranges, position_bounds)
         self.trajectory_name = trajectory if isinstance(trajectory, str) else getattr(trajectory, "__name__", "custom")
-        self.reference = task.reference
         self.initial_state_ranges = task.initial_state_ranges
+        self._start_overrides = dict(initial_state_ranges or {})
         self.position_bounds = task.position_bounds
-        # d_k for k = 0 .. episode_steps + 1 (+ the longest look-ahead): the observation at the last step needs d_{K+1}
-        self._ref = self._tabulate(
-            task.reference, self.episode_steps + 2 + (max(self.lookahead) if self.observation == "tracking" else 0)
-        )
-        self._ref_list = [tuple(d) for d in self._ref.tolist()]
+        self._set_reference(task.reference)
 
         (xl, xh), (yl, yh) = self.position_bounds
         vel = VELOCITY_BOUNDS
@@ -251,6 +275,22 @@ class RemusTrackingEnv(gym.Env):
         self.integral_time = None if integral_time is None else float(integral_time)
         self._integral = (0.0, 0.0)  # the error's exponential average, earth frame (integral_time)
 
+    def _set_reference(self, reference: Trajectory) -> None:
+        self.reference = reference
+        # d_k for k = 0 .. episode_steps + 1 (+ the longest look-ahead): the observation at the last step needs d_{K+1}
+        self._ref = self._tabulate(
+            reference, self.episode_steps + 2 + (max(self.lookahead) if self.observation == "tracking" else 0)
+        )
+        self._ref_list = [tuple(d) for d in self._ref.tolist()]
+
+    def _merge_start_ranges(self, ranges: InitialStateRanges, overrides: Mapping[str, tuple[float, float]]):
+        unknown = set(overrides) - {"x", "y", "psi", "u", "v", "r"}
+        if unknown:
+            raise ValueError(f"initial_state_ranges has unknown keys {sorted(unknown)}; use x, y, psi, u, v, r")
+        merged = {name: getattr(ranges, name) for name in ("x", "y", "psi", "u", "v", "r")}
+        merged.update({k: tuple(float(b) for b in v) for k, v in overrides.items()})
+        return InitialStateRanges(**merged)
+
     def _tabulate(self, reference: Trajectory, n: int) -> np.ndarray:
         table = np.empty((n, 2))
         for k in range(n):
@@ -267,9 +307,14 @@ class RemusTrackingEnv(gym.Env):
         return table
 
     def _resolve_task(self, trajectory, initial_state_ranges, position_bounds) -> TrackingTask:
-        if isinstance(trajectory, str):
+        if isinstance(trajectory, str) and trajectory == "random":  # redrawn at every reset; this one until then
+            reference = draw_reference(np.random.default_rng(0), self.episode_steps * self.Ts, self.random_families)
+            ranges, bounds = random_start_ranges(reference, self.Ts), RANDOM_POSITION_BOUNDS
+        elif isinstance(trajectory, str):
             if trajectory not in PAPER_TASKS:
-                raise ValueError(f"trajectory must be one of {sorted(PAPER_TASKS)} or a callable d(t), got {trajectory!r}")
+                raise ValueError(
+                    f"trajectory must be one of {sorted(PAPER_TASKS)}, 'random' or a callable d(t), got {trajectory!r}"
+                )
             task = PAPER_TASKS[trajectory]
             reference, ranges, bounds = task.reference, task.initial_state_ranges, task.position_bounds
         elif callable(trajectory):
@@ -280,14 +325,9 @@ class RemusTrackingEnv(gym.Env):
             lo, hi = d.min(axis=0) - 20.0, d.max(axis=0) + 20.0
             bounds = ((float(lo[0]), float(hi[0])), (float(lo[1]), float(hi[1])))
         else:
-            raise ValueError(f"trajectory must be 'RT1', 'RT2' or a callable d(t), got {trajectory!r}")
+            raise ValueError(f"trajectory must be 'RT1', 'RT2', 'random' or a callable d(t), got {trajectory!r}")
         if initial_state_ranges is not None:
-            unknown = set(initial_state_ranges) - {"x", "y", "psi", "u", "v", "r"}
-            if unknown:
-                raise ValueError(f"initial_state_ranges has unknown keys {sorted(unknown)}; use x, y, psi, u, v, r")
-            merged = {name: getattr(ranges, name) for name in ("x", "y", "psi", "u", "v", "r")}
-            merged.update({k: tuple(float(b) for b in v) for k, v in initial_state_ranges.items()})
-            ranges = InitialStateRanges(**merged)
+            ranges = self._merge_start_ranges(ranges, initial_state_ranges)
         if position_bounds is not None:
             try:
                 (xl, xh), (yl, yh) = ((float(a), float(b)) for a, b in position_bounds)
@@ -361,8 +401,14 @@ class RemusTrackingEnv(gym.Env):
 
         The initial state is uniform over :attr:`initial_state_ranges` (drawn with
         ``self.np_random``); ``options={"eta": [x, y, psi], "phi": [u, v, r]}`` fixes either half.
+        With ``trajectory="random"`` the reference is drawn first, then the start around it.
         """
         super().reset(seed=seed)
+        if self._random_reference:  # a new reference, then the start around it, both from self.np_random
+            self._set_reference(draw_reference(self.np_random, self.episode_steps * self.Ts, self.random_families))
+            self.initial_state_ranges = self._merge_start_ranges(
+                random_start_ranges(self.reference, self.Ts), self._start_overrides
+            )
         ranges = self.initial_state_ranges
         state = self.np_random.uniform(ranges.low, ranges.high)
         options = options or {}

@@ -81,3 +81,108 @@ PAPER_TASKS: dict[str, TrackingTask] = {
     "RT1": TrackingTask(rt1, InitialStateRanges(x=(14.0, 16.0), y=(-1.0, 1.0)), ((-30.0, 30.0), (-30.0, 30.0))),
     "RT2": TrackingTask(rt2, InitialStateRanges(x=(-41.0, -39.0), y=(-1.0, 1.0)), ((-60.0, 60.0), (-30.0, 30.0))),
 }
+
+
+# ---------------------------------------------------------------------- random references (ours)
+#: The families ``draw_reference`` draws from (``RemusTrackingEnv(trajectory="random")``).
+RANDOM_FAMILIES = ("circle", "spiral", "sine", "line")
+#: Speed along every drawn reference, m/s (the vehicle's top speed is ~7.3 m/s at full thrust).
+RANDOM_SPEED_RANGE = (0.5, 2.0)
+#: Smallest radius of curvature of a drawn reference, m: the vehicle's steady full-rudder turn is ~6 m.
+RANDOM_MIN_RADIUS = 8.0
+#: Largest radius of the circles and spirals, m.
+RANDOM_MAX_RADIUS = 25.0
+
+
+@dataclass(frozen=True)
+class RandomReference:
+    """A drawn reference ``d(t)``: a ``family`` shape in its own frame (from the origin towards +x),
+    rotated by ``heading`` (rad). Picklable, so an env holding one can be checkpointed.
+
+    - ``line``: ``(U t, 0)``, ``params = (U,)``;
+    - ``circle``: radius ``R`` at speed ``U``, turning left (``s = 1``) or right (``s = -1``),
+      ``(R sin(w t), s R (1 - cos(w t)))`` with ``w = U / R``; ``params = (R, U, s)``;
+    - ``spiral``: radius going linearly from ``R0`` to ``R1`` over ``duration`` s at angular rate ``w``
+      (RT1 is one, from 15 m to 5 m at pi/20 rad/s), ``c + R(t) (sin(w t), -s cos(w t))`` with
+      ``c = (0, s R0)``; ``params = (R0, R1, w, s, duration)``;
+    - ``sine``: ``(U t, A sin(2 pi t / P))`` (RT2 is one, U = 0.8, A = 10, P = 50); ``params = (U, A, P)``.
+    """
+
+    family: str
+    params: tuple[float, ...]
+    heading: float = 0.0
+
+    def _local(self, t: float) -> tuple[float, float]:
+        p = self.params
+        if self.family == "line":
+            return p[0] * t, 0.0
+        if self.family == "circle":
+            radius, speed, turn = p
+            w = speed / radius
+            return radius * math.sin(w * t), turn * radius * (1.0 - math.cos(w * t))
+        if self.family == "spiral":
+            r0, r1, w, turn, duration = p
+            radius = r0 + (r1 - r0) * t / duration
+            return radius * math.sin(w * t), turn * (r0 - radius * math.cos(w * t))
+        speed, amplitude, period = p  # sine
+        return speed * t, amplitude * math.sin(2.0 * math.pi * t / period)
+
+    def __call__(self, t: float) -> np.ndarray:
+        x, y = self._local(t)
+        c, s = math.cos(self.heading), math.sin(self.heading)
+        return np.array([c * x - s * y, s * x + c * y])
+
+
+def check_random_families(families) -> tuple[str, ...]:
+    """``families`` as a tuple of known names, or ``ValueError`` naming the argument and the allowed values."""
+    try:
+        names = tuple(families)
+    except TypeError:
+        names = ()
+    if isinstance(families, str) or not names or any(f not in RANDOM_FAMILIES for f in names):
+        raise ValueError(f"random_families must be a non-empty sequence of {RANDOM_FAMILIES}, got {families!r}")
+    return names
+
+
+def draw_reference(rng: np.random.Generator, duration: float, families: tuple[str, ...] = RANDOM_FAMILIES) -> RandomReference:
+    """Draw a feasible reference for an episode of ``duration`` seconds (ours).
+
+    The family is uniform over ``families``; its shape is drawn so that the speed along it stays in
+    :data:`RANDOM_SPEED_RANGE` and its radius of curvature at or above :data:`RANDOM_MIN_RADIUS` over
+    the whole episode, and its direction uniform in [-pi, pi). It starts at the origin.
+    """
+    families = check_random_families(families)
+    if not (math.isfinite(duration) and duration > 0):
+        raise ValueError(f"duration must be a positive number of seconds, got {duration!r}")
+    v_lo, v_hi = RANDOM_SPEED_RANGE
+    family = families[int(rng.integers(len(families)))]
+    turn = float(rng.choice((-1.0, 1.0)))
+    if family == "line":
+        params: tuple[float, ...] = (float(rng.uniform(v_lo, v_hi)),)
+    elif family == "circle":
+        params = (float(rng.uniform(RANDOM_MIN_RADIUS, RANDOM_MAX_RADIUS)), float(rng.uniform(v_lo, v_hi)), turn)
+    elif family == "spiral":
+        # 1 m to spare: a shrinking spiral curves tighter than its radius (8.6 m at R = 9 m at the most)
+        r0, r1 = (float(r) for r in rng.uniform(RANDOM_MIN_RADIUS + 1.0, RANDOM_MAX_RADIUS, size=2))
+        # speed^2 = (R w)^2 + dR/dt^2: v_lo <= min(R) w and (max(R) w)^2 + dR/dt^2 <= v_hi^2
+        # (possible since RANDOM_MAX_RADIUS / RANDOM_MIN_RADIUS < v_hi / v_lo with room for dR/dt)
+        rate = (r1 - r0) / duration
+        w = float(rng.uniform(v_lo / min(r0, r1), math.sqrt(v_hi**2 - rate**2) / max(r0, r1)))
+        params = (r0, r1, w, turn, float(duration))
+    else:  # sine: speed <= sqrt(U^2 + (A k)^2) <= v_hi and radius at the crests U^2 / (A k^2) >= RANDOM_MIN_RADIUS
+        speed = float(rng.uniform(v_lo, 0.75 * v_hi))
+        period = float(rng.uniform(20.0, 60.0))
+        k = 2.0 * math.pi / period
+        a_max = min(math.sqrt(v_hi**2 - speed**2) / k, speed**2 / (RANDOM_MIN_RADIUS * k * k))
+        params = (speed, float(rng.uniform(0.0, a_max)), period)
+    return RandomReference(family, params, float(rng.uniform(-math.pi, math.pi)))
+
+
+def random_start_ranges(reference: Trajectory, dt: float = 0.1) -> InitialStateRanges:
+    """The paper's start offsets around a drawn reference: position ``d(0) +- 1 m``, heading within pi/4 of
+    the reference's direction at t = 0 (the paper's [pi/4, 3pi/4] about RT1's pi/2), and its (u, v, r) ranges."""
+    d0, d1 = np.asarray(reference(0.0), dtype=np.float64), np.asarray(reference(dt), dtype=np.float64)
+    chi = math.atan2(d1[1] - d0[1], d1[0] - d0[0])
+    return InitialStateRanges(
+        x=(d0[0] - 1.0, d0[0] + 1.0), y=(d0[1] - 1.0, d0[1] + 1.0), psi=(chi - math.pi / 4, chi + math.pi / 4)
+    )
