@@ -164,6 +164,7 @@ def draw_reference(rng: np.random.Generator, duration: float, families: tuple[st
     elif family == "spiral":
         # 1 m to spare: a shrinking spiral curves tighter than its radius (8.6 m at R = 9 m at the most)
         r0, r1 = (float(r) for r in rng.uniform(RANDOM_MIN_RADIUS + 1.0, RANDOM_MAX_RADIUS, size=2))
+        r1 = min(max(r1, r0 - 0.2 * duration), r0 + 0.2 * duration)  # |dR/dt| <= 0.2 m/s (RT1: 0.1 m/s)
         # speed^2 = (R w)^2 + dR/dt^2: v_lo <= min(R) w and (max(R) w)^2 + dR/dt^2 <= v_hi^2
         # (possible since RANDOM_MAX_RADIUS / RANDOM_MIN_RADIUS < v_hi / v_lo with room for dR/dt)
         rate = (r1 - r0) / duration

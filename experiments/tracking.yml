@@ -27,6 +27,14 @@
 # - fine0.5-avg1e-4: the two together; stopped at 100 episodes on seed 1, whose live actors (fine0.5's
 #   training) had not come below -1.6e4 by then.
 # The chosen configuration, avg1e-4, runs on RT2 and on a third seed.
+# The comparison under the same formulation (env options), RT1 and RT2, three seeds each:
+# - td3, ddpg: SB3's own TD3 and DDPG as they are (zoo_configs/td3.yml, ddpg.yml: the paper's networks,
+#   noise, buffer and batch, SB3's learning rate 1e-3 for actor and critic, target networks).
+# - mpqdpg-n4-avg1e-4: n = m = 4; mpqdpg-n2-random-avg1e-4: the critic chosen at random, not by EABE
+#   (the paper's ablation).
+# The generalist, mpqdpg-n2-avg1e-4-general: avg1e-4 trained on RemusTracking-Random-v0 (a new reference
+# at every reset: circles, spirals, sines, lines; docs/environment.md), evaluated on random references
+# (eval.csv) and on RT1 and RT2, which it never trains on (eval_RT1.csv, eval_RT2.csv).
 name: tracking
 episodes: 150
 seeds: [0, 1]
@@ -47,3 +55,11 @@ variants:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n2-fine0.5-avg1e-4:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001}, env_kwargs: {fine_scale: 0.5}}
+  td3: {algo: td3, conf: zoo_configs/td3.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
+  ddpg: {algo: ddpg, conf: zoo_configs/ddpg.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
+  mpqdpg-n4-avg1e-4:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {n_actors: 4, n_critics: 4, actor_averaging: 0.0001}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
+  mpqdpg-n2-random-avg1e-4:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {critic_selection: random, actor_averaging: 0.0001}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
+  mpqdpg-n2-avg1e-4-general:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001}, trajectories: [Random], seeds: [0, 1], eval_trajectories: [RT1, RT2]}

@@ -1065,3 +1065,38 @@ def test_a_run_with_actor_averaging_also_evaluates_its_live_actors(tmp_path):
     assert totals(avg) == totals(plain) and len(totals(avg)) == 4
     assert read_rows(avg / "eval_live.csv") == read_rows(plain / "eval.csv")
     assert read_rows(avg / "eval.csv") != read_rows(plain / "eval.csv")
+
+
+def test_a_generalist_trains_on_random_references_and_is_evaluated_on_rt1_and_rt2_on_its_own_options(tmp_path):
+    import gymnasium as gym
+
+    from sb3_mpqdpg import MPQDPG
+    from sb3_mpqdpg.evaluation import run_episode
+
+    spec_file = tmp_path / "general.yml"
+    spec_file.write_text(
+        "name: general\nepisodes: 2\nseeds: [0]\ntrajectories: [Random]\ncheckpoint_every: 1\neval_every: 2\n"
+        "eval_episodes: 2\neval_seed: 0\nenv_kwargs: {episode_steps: 40, observation: tracking, reward: log}\nvariants:\n"
+        f"  general: {{algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {SMALL}, eval_trajectories: [RT1, RT2]}}\n"
+    )
+    spec = load_spec(spec_file)
+    (cfg,) = spec.runs()
+    assert cfg.env_id == "RemusTracking-Random-v0" and cfg.eval_trajectories == ("RT1", "RT2")
+    out = tmp_path / "out"
+    run_spec(spec, out, executor="serial")
+    folder = cfg.folder(out)
+    model = MPQDPG.load(folder / "best_model.zip", device="cpu")  # saved at the run's one evaluation (episode 2)
+    kwargs = {"episode_steps": 40, "observation": "tracking", "reward": "log"}
+    for name, env_id in (
+        ("eval.csv", cfg.env_id),
+        ("eval_RT1.csv", "RemusTracking-RT1-v0"),
+        ("eval_RT2.csv", "RemusTracking-RT2-v0"),
+    ):
+        (row,) = read_rows(folder / name)
+        env = gym.make(env_id, **kwargs)
+        expected = np.mean([run_episode(model, env, seed=s).total_reward for s in (0, 1)])  # eq. (15) totals
+        assert float(row["eval_reward"]) == pytest.approx(expected, rel=1e-9), name
+    bad = spec_file.read_text().replace("eval_trajectories: [RT1, RT2]", "eval_trajectories: [RT3]")
+    spec_file.write_text(bad)
+    with pytest.raises(ValueError, match="eval_trajectories"):
+        load_spec(spec_file)

@@ -82,3 +82,32 @@ def test_goal_report_shows_every_seed_and_needs_the_controllers_starts(made, tmp
     spec.eval_seed = None
     with pytest.raises(ValueError, match="eval_seed"):
         goal_report(spec, out, controllers=controllers)
+
+
+def test_a_generalist_is_judged_on_each_trajectory_against_that_trajectorys_controllers(made, tmp_path):
+    _, out, controllers = made
+    spec_file = tmp_path / "general.yml"
+    spec_file.write_text(SPEC.replace("trajectories: [RT1]", "trajectories: [Random]", 1).replace(
+        "  b: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, trajectories: [RT2], seeds: [0]}\n",
+        "  g: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, seeds: [0], eval_trajectories: [RT1, RT2]}\n"))  # fmt: skip
+    spec = load_spec(spec_file)
+    spec.variants.pop("a")
+    header = ["episode", "timesteps", "eval_reward", "eval_rms_error"]
+    _write(
+        controllers / "controllers_Random" / "summary.csv", ["controller", "episode", "total_reward"], [["los-pid", 0, -50.0]]
+    )
+    _write(out / "Random/g/seed_0/eval.csv", header, [[e, 0, -40.0, 0] for e in range(100, 151, 10)])
+    _write(out / "Random/g/seed_0/eval_RT1.csv", header, [[e, 0, -250.0, 0] for e in range(100, 151, 10)])
+    _write(out / "Random/g/seed_0/eval_RT2.csv", header, [[e, 0, -550.0, 0] for e in range(100, 151, 10)])
+    own, rt1, rt2 = goal_rows(spec, out, (100, 150), controllers)
+    assert (own.run, own.trajectory, own.los_pid, own.met) == ("Random/g/seed_0", "Random", -50.0, True)
+    assert (rt1.run, rt1.trajectory, rt1.los_pid, rt1.met, rt1.nmpc) == (
+        "Random/g/seed_0 on RT1",
+        "RT1",
+        -200.0,
+        False,
+        -150.0,
+    )
+    assert (rt2.run, rt2.trajectory, rt2.los_pid, rt2.met) == ("Random/g/seed_0 on RT2", "RT2", -600.0, True)
+    text = goal_report(spec, out, tmp_path / "figures", controllers=controllers)
+    assert "| Random/g/seed_0 on RT1 | 150 | -250.0 (6) | 1.25 | no |" in text

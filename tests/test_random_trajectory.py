@@ -41,6 +41,9 @@ def test_every_drawn_reference_is_finite_and_feasible_for_the_vehicle():
         assert lo - 1e-3 <= speed.min() and speed.max() <= hi + 1e-3, (seed, reference, speed.min(), speed.max())
         assert radius.min() >= RANDOM_MIN_RADIUS - 1e-2, (seed, reference, radius.min())
     assert seen == set(RANDOM_FAMILIES)
+    for seed in range(100):  # short episodes too (a spiral's radius changes at most 0.2 m/s)
+        speed, radius, _ = _speed_and_radius(draw_reference(np.random.default_rng(seed), 4.0), 4.0)
+        assert lo - 1e-3 <= speed.min() and speed.max() <= hi + 1e-3 and radius.min() >= RANDOM_MIN_RADIUS - 1e-2
 
 
 @pytest.mark.parametrize(

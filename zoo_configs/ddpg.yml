@@ -24,6 +24,7 @@ RemusTracking-RT1-v0: &remus
 
 RemusTracking-RT2-v0: *remus
 RemusTracking-v0: *remus
+RemusTracking-Random-v0: *remus
 
 Pendulum-v1:
   n_timesteps: 20000

@@ -29,6 +29,7 @@ RemusTracking-RT1-v0: &remus
 
 RemusTracking-RT2-v0: *remus
 RemusTracking-v0: *remus
+RemusTracking-Random-v0: *remus
 
 # Quick checks on a classic-control task (not the paper's)
 Pendulum-v1:

@@ -36,3 +36,4 @@ RemusTracking-RT1-v0: &remus
 
 RemusTracking-RT2-v0: *remus
 RemusTracking-v0: *remus
+RemusTracking-Random-v0: *remus

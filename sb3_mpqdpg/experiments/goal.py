@@ -68,30 +68,33 @@ class GoalRow:
 
 def goal_rows(spec: Spec, out: Path, window: tuple[int, int] = GOAL_WINDOW,
               controllers: str | Path = CONTROLLERS_FOLDER) -> list[GoalRow]:  # fmt: skip
-    """One :class:`GoalRow` per run of ``spec`` with at least one evaluation, and one more, named
-    ``<run> (live actors)``, for a run with ``actor_averaging`` that evaluated its live actors too."""
+    """One :class:`GoalRow` per run of ``spec`` with at least one evaluation, one more, named
+    ``<run> (live actors)``, for a run with ``actor_averaging`` that evaluated its live actors too, and one
+    named ``<run> on <trajectory>`` for each of its ``eval_trajectories`` (against that trajectory's controllers)."""
     means = {t: controller_means(t, controllers) for t in _trajectories(spec)}
     rows = []
     for cfg in spec.runs():
         curves = [
-            (cfg.name, read_run_eval(cfg, Path(out))),
-            (f"{cfg.name} (live actors)", read_run_eval(cfg, Path(out), name=LIVE_EVAL_FILE)),
+            (cfg.name, cfg.trajectory, read_run_eval(cfg, Path(out))),
+            (f"{cfg.name} (live actors)", cfg.trajectory, read_run_eval(cfg, Path(out), name=LIVE_EVAL_FILE)),
         ]  # none without averaging
-        for name, (episodes, rewards) in curves:
+        curves += [(f"{cfg.name} on {t}", t, read_run_eval(cfg, Path(out), name=f"eval_{t}.csv"))
+                   for t in cfg.eval_trajectories]  # fmt: skip
+        for name, trajectory, (episodes, rewards) in curves:
             if len(episodes) == 0:
                 continue
             inside = (episodes >= window[0]) & (episodes <= window[1])
             best = int(np.argmax(rewards))
-            rows.append(GoalRow(name, cfg.trajectory, int(episodes[-1]),
+            rows.append(GoalRow(name, trajectory, int(episodes[-1]),
                                 float(np.median(rewards[inside])) if inside.any() else None, int(inside.sum()),
                                 float(rewards[best]), int(episodes[best]), float(rewards[-1]),
-                                means[cfg.trajectory]["los-pid"], means[cfg.trajectory].get("nmpc")))  # fmt: skip
+                                means[trajectory]["los-pid"], means[trajectory].get("nmpc")))  # fmt: skip
     return rows
 
 
 def _trajectories(spec: Spec) -> list[str]:
-    """Every trajectory a run of the spec trains on (a variant may add its own), in order."""
-    return list(dict.fromkeys(cfg.trajectory for cfg in spec.runs()))
+    """Every trajectory a run of the spec trains or is evaluated on (a variant may add its own), in order."""
+    return list(dict.fromkeys(t for cfg in spec.runs() for t in (cfg.trajectory, *cfg.eval_trajectories)))
 
 
 def _number(x: float | None, digits: int = 1) -> str:
@@ -124,12 +127,13 @@ def goal_figure(spec: Spec, out: Path, path: Path, controllers: str | Path = CON
     variants = list(spec.variants)
     styles = ["-", "--", ":", "-."]
     for ax, trajectory in zip(axes[0], trajectories, strict=True):
-        for cfg in (c for c in spec.runs() if c.trajectory == trajectory):
-            episodes, rewards = read_run_eval(cfg, Path(out))
+        for cfg in (c for c in spec.runs() if trajectory in (c.trajectory, *c.eval_trajectories)):
+            own = cfg.trajectory == trajectory
+            episodes, rewards = read_run_eval(cfg, Path(out), name="eval.csv" if own else f"eval_{trajectory}.csv")
             if len(episodes):
                 i = variants.index(cfg.variant)
                 ax.plot(episodes, -rewards, color=f"C{i % 10}", ls=styles[cfg.seed % len(styles)], lw=1.2,
-                        label=f"{cfg.variant} seed {cfg.seed}")  # fmt: skip
+                        label=f"{cfg.variant}{'' if own else f' ({cfg.trajectory})'} seed {cfg.seed}")  # fmt: skip
         for name, color in (("los-pid", "k"), ("nmpc", "0.5")):
             mean = controller_means(trajectory, controllers).get(name)
             if mean is not None:

@@ -274,8 +274,8 @@ def _best_eval_text(cfg: RunConfig, out: Path) -> str:
 
 def resumes_within(cfg: RunConfig, out: Path) -> int:
     """How often a run resumed before its spec's end (``checkpoint/state.json``): a resume at or after
-    ``cfg.episodes`` (a longer spec carrying the run on) is not this spec's. A checkpoint written before
-    ``resumed_at`` was recorded (2026-12-17) counts every earlier resume as within."""
+    ``cfg.episodes`` (a longer spec carrying the run on) is not this spec's. A checkpoint of a runner that
+    did not record ``resumed_at`` yet counts every earlier resume as within."""
     state_file = cfg.folder(out) / "checkpoint" / "state.json"
     if not state_file.exists():
         return 0

@@ -36,7 +36,7 @@ dropping CSV rows written after it. A finished run keeps its final checkpoint, s
 continues from the checkpoint's model, optimizers, replay buffer, random generators and training env
 (``checkpoint/random_state.pkl``), taken after the training step that follows an episode's last
 transition, so it writes what an uninterrupted run writes, bit for bit (on the same machine and
-library versions; tested). A checkpoint without ``random_state.pkl`` (written before 2026-12-15)
+library versions; tested). A checkpoint without ``random_state.pkl`` (an earlier runner's)
 resumes with a fresh episode and generators reseeded from the episode number instead.
 """
 
@@ -69,7 +69,7 @@ EVAL_FIELDS = ["episode", "timesteps", "eval_reward", "eval_rms_error"]
 LIVE_EVAL_FILE = "eval_live.csv"
 REBUILD_FOLDER = "rebuild"  # a run trained again from episode 0 to rebuild its checkpoint (run_one's rebuild)
 CHECKPOINT_FILES = ("model.zip", "replay_buffer.pkl")  # what checkpoint/ holds beside state.json ...
-RANDOM_STATE_FILE = "random_state.pkl"  # ... and this (none in checkpoints before 2026-12-15)
+RANDOM_STATE_FILE = "random_state.pkl"  # ... and this (none in an earlier runner's checkpoints)
 
 
 def _algo_class(algo: str):
@@ -403,16 +403,18 @@ def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild:
         model.load_replay_buffer(ckpt / "replay_buffer.pkl")
         if saved is not None:
             _restore_random_state(model, saved)
-        else:  # a checkpoint written before random_state.pkl was (2026-12-15): a fresh episode, reseeded
+        else:  # an earlier runner's checkpoint, without random_state.pkl: a fresh episode, reseeded
             model.get_env().seed(cfg.seed + 7919 * state["episodes"])
             model._last_obs = None
         state["resumes"] += 1
-        state.setdefault("resumed_at", []).append(state["episodes"])  # where each resume went on (from 2026-12-17)
+        state.setdefault("resumed_at", []).append(state["episodes"])  # where each resume went on
     else:
         n_actions = int(np.prod(env.action_space.shape))
         params = load_hyperparams(cfg.conf, cfg.env_id, n_actions, copy.deepcopy(cfg.hyperparams))
         model = algo("MlpPolicy", env, seed=cfg.seed, device="cpu", tensorboard_log=str(folder / "tensorboard"), **params)
     eval_env = gym.make(cfg.env_id, **env_kwargs)
+    # a generalist's other trajectories, on the same options and starts (eval_<trajectory>.csv)
+    other_envs = {t: gym.make(f"RemusTracking-{t}-v0", **env_kwargs) for t in cfg.eval_trajectories}
     starts = eval_starts(cfg)
     best_file = folder / "best_eval.npz"
 
@@ -474,9 +476,9 @@ def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild:
             _write_checkpoint(self.model, state, ckpt)
             self.checkpointed_timesteps = self.num_timesteps
 
-        def _evaluate_into(self, name: str, policy, episode: int) -> list:
+        def _evaluate_into(self, name: str, policy, episode: int, env=eval_env) -> list:
             """``policy`` from every start; its mean total reward and RMS error appended to ``name``."""
-            records = [run_episode(policy, eval_env, seed=s if isinstance(s, int) else 0,
+            records = [run_episode(policy, env, seed=s if isinstance(s, int) else 0,
                                    options=None if isinstance(s, int) else s) for s in starts]  # fmt: skip
             new = not (folder / name).exists()
             with open(folder / name, "a", newline="") as f:
@@ -489,6 +491,8 @@ def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild:
         def _evaluate(self, episode: int) -> None:
             if getattr(self.model, "actor_averaging", None) is not None:  # the live actors too, on the same starts
                 self._evaluate_into(LIVE_EVAL_FILE, LivePolicy(self.model), episode)
+            for trajectory, env in other_envs.items():
+                self._evaluate_into(f"eval_{trajectory}.csv", self.model, episode, env)
             records = self._evaluate_into("eval.csv", self.model, episode)
             reward = float(np.mean([r.total_reward for r in records]))
             self.logger.record("experiment/eval_reward", reward)

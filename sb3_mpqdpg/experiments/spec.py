@@ -21,6 +21,11 @@ A spec is a YAML file::
         {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {critic_selection: random}, trajectories: [RT1]}
       mpqdpg-n2-scaled: {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, reward_scale: 0.01}
 
+``trajectories`` are ``RT1``, ``RT2`` and ours, ``Random`` (``RemusTracking-Random-v0``: a new reference
+drawn at every reset). A variant may set ``eval_trajectories`` (e.g. ``[RT1, RT2]``): its runs are also
+evaluated there, on the same starts and env options, into ``eval_RT1.csv`` and so on (a generalist's
+evaluations on trajectories it has not seen).
+
 A variant may also set ``seeds``, ``trajectories``, ``episodes`` (a variant whose curve needs longer
 to flatten; the report's windows are per row, so its R_av is over the last two-thirds of its own
 episodes), ``env_kwargs`` (merged over the spec's) and ``reward_scale``: the rewards the algorithm
@@ -55,7 +60,9 @@ import yaml
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 ALGOS = ("mpqdpg", "ddpg_paper", "ddpg", "td3")
-TRAJECTORIES = ("RT1", "RT2")
+#: what a run trains on (``RemusTracking-<trajectory>-v0``): the paper's two references, or ours, a new
+#: reference drawn at every reset (``trajectory="random"``)
+TRAJECTORIES = ("RT1", "RT2", "Random")
 
 
 @dataclass(frozen=True)
@@ -77,6 +84,8 @@ class RunConfig:
     reward_scale: float = 1.0
     snapshot_every: int = 0
     eval_seed: int | None = None
+    #: trajectories the run is also evaluated on, besides its own (``eval_<trajectory>.csv``): a generalist's
+    eval_trajectories: tuple[str, ...] = ()
 
     @property
     def env_id(self) -> str:
@@ -122,7 +131,8 @@ class Spec:
                 out.append(RunConfig(self.name, variant, v["algo"], self._conf(v["conf"]), dict(v.get("hyperparams", {})),
                                      trajectory, int(seed), int(v.get("episodes", self.episodes)), self.checkpoint_every, self.eval_every,
                                      self.eval_episodes, {**self.env_kwargs, **v.get("env_kwargs", {})},
-                                     float(v.get("reward_scale", 1.0)), self.snapshot_every, self.eval_seed))  # fmt: skip
+                                     float(v.get("reward_scale", 1.0)), self.snapshot_every, self.eval_seed,
+                                     tuple(v.get("eval_trajectories", ()))))  # fmt: skip
         return out
 
     def _conf(self, conf: str) -> str:
@@ -192,9 +202,14 @@ def load_spec(path: str | Path) -> Spec:  # noqa: C901 (one check per key, each 
             raise ValueError(f"spec {path}: variant {name!r} needs algo in {ALGOS}, got {v.get('algo')!r}")
         if "conf" not in v:
             raise ValueError(f"spec {path}: variant {name!r} needs a zoo config ('conf')")
-        unknown = set(v) - {"algo", "conf", "hyperparams", "trajectories", "seeds", "episodes", "env_kwargs", "reward_scale"}
+        unknown = set(v) - {"algo", "conf", "hyperparams", "trajectories", "seeds", "episodes", "env_kwargs", "reward_scale",
+                            "eval_trajectories"}  # fmt: skip
         if unknown:
             raise ValueError(f"spec {path}: variant {name!r} has unknown keys {sorted(unknown)}")
+        for key in ("trajectories", "eval_trajectories"):
+            names = v.get(key, [])
+            if not isinstance(names, list) or any(t not in TRAJECTORIES for t in names):
+                raise ValueError(f"spec {path}: variant {name!r}: {key} must be a list of {TRAJECTORIES}, got {names!r}")
         spec._conf(v["conf"])
         episodes = v.get("episodes", spec.episodes)
         if not _is_count(episodes, 1):
