@@ -198,8 +198,14 @@ def test_sb3_ddpg_runs_on_the_registered_id():
     import sb3_mpqdpg  # noqa: F401
     from stable_baselines3 import DDPG
 
-    model = DDPG("MlpPolicy", "RemusTracking-RT1-v0", learning_starts=20, policy_kwargs={"net_arch": [8]})
+    model = DDPG("MlpPolicy", "RemusTracking-RT1-v0", learning_starts=20, policy_kwargs={"net_arch": [8]}, seed=0)
+    before = [p.detach().clone() for p in model.actor.parameters()]
     model.learn(60)
+    assert model.num_timesteps == 60 and model.replay_buffer.size() == 60
+    assert model._n_updates == 40  # one gradient step a transition after the 20 random ones
+    assert any(not (a == b).all() for a, b in zip(before, model.actor.parameters(), strict=True))
+    rewards = model.replay_buffer.rewards[:60, 0]
+    assert np.all(rewards < 0) and np.all(np.isfinite(rewards))  # eq. (15), a cost, as SB3 stores it
 
 
 def test_vectorised_envs_with_the_module_id_form():

@@ -96,7 +96,6 @@ def test_mpq_target_matches_an_independent_computation(seed, with_discounts):
     rng = np.random.default_rng(100 + seed)
     data = fixed_batch(rng, with_discounts=with_discounts)
     gamma_l = data.discounts.double().numpy()[:, 0] if with_discounts else np.full(len(data.rewards), 0.99)
-    chosen = set()
     for prev in range(3):
         model.last_actor_index = prev
         q, eabe, c, best, target = independent_mpq(model, data, gamma_l)
@@ -106,8 +105,7 @@ def test_mpq_target_matches_an_independent_computation(seed, with_discounts):
         assert got.critic_index == c
         np.testing.assert_array_equal(got.next_action_index.numpy(), best)
         np.testing.assert_allclose(got.target.numpy(), target, rtol=1e-5, atol=1e-5)
-        chosen.add(c)
-    assert len(chosen) >= 1
+    assert len(set(best)) > 1  # the batch exercises the per-sample argmax over the actors, not one actor for all
 
 
 def test_eabe_picks_the_critic_with_the_largest_error():
@@ -292,6 +290,9 @@ def test_vec_env_callbacks_and_evaluate_policy():
                  action_noise=NormalActionNoise(np.zeros(1), 0.1 * np.ones(1)))  # fmt: skip
     model.learn(100, callback=Count())
     assert Count.calls == 50 and model.num_timesteps == 100
+    # gradient_steps=-1: as many updates as transitions collected, 4 a rollout (2 steps x 2 envs), once past
+    # learning_starts = 20 (rollouts 6..25)
+    assert model._n_updates == 80
     mean, _ = evaluate_policy(model, env, n_eval_episodes=2)
     assert np.isfinite(mean)
 
@@ -303,9 +304,16 @@ def test_n_step_returns_use_the_buffers_discounts():
     model.learn(80)
     assert isinstance(model.replay_buffer, NStepReplayBuffer)
     data = model.replay_buffer.sample(16)
-    assert data.discounts is not None
-    target = model.mpq_target(data)
-    assert target.target.shape == (16,) and th.all(th.isfinite(target.target))
+    gamma_l = data.discounts.double().numpy()[:, 0]
+    np.testing.assert_allclose(gamma_l, 0.99**3, rtol=1e-6)  # no episode ended in the 80 steps: 3 steps each
+    got = model.mpq_target(data)
+    _q, eabe, c, best, target = independent_mpq(model, data, gamma_l)
+    assert got.critic_index == c
+    np.testing.assert_allclose(got.eabe.numpy(), eabe, rtol=1e-5, atol=1e-5)
+    np.testing.assert_array_equal(got.next_action_index.numpy(), best)
+    np.testing.assert_allclose(got.target.numpy(), target, rtol=1e-5, atol=1e-5)
+    # and not the one-step discount: the target would differ
+    assert not np.allclose(independent_mpq(model, data, np.full(16, 0.99))[4], target, rtol=1e-3)
 
 
 def test_noise_off_and_lr_schedules():
@@ -335,8 +343,14 @@ def test_smoke_learn_on_remus_tracking_with_tensorboard(tmp_path):
     expected |= {f"train/eabe_{j}" for j in range(3)} | {f"train/critic_{j}_selected" for j in range(3)}
     expected |= {f"train/actor_{i}_saturation" for i in range(2)}
     assert expected <= tags, expected - tags
-    selected = [events.Scalars(f"train/critic_{j}_selected")[-1].value for j in range(3)]
-    assert sum(selected) == pytest.approx(1.0)
+    # the logged fractions are critic_selection_counts over the updates so far, at the dump (the episode's end)
+    selected = np.array([events.Scalars(f"train/critic_{j}_selected")[-1].value for j in range(3)])
+    n_dump = events.Scalars("train/n_updates")[-1].value
+    counts_dump = np.round(selected * n_dump)
+    np.testing.assert_allclose(selected * n_dump, counts_dump, atol=1e-3)
+    since = model.critic_selection_counts - counts_dump  # the updates after the dump
+    assert np.all(since >= 0) and since.sum() == model._n_updates - n_dump
+    assert model._n_updates == 1100 - 20
     assert all(0.0 <= e.value <= 1.0 for e in events.Scalars("train/actor_saturation"))
 
 

@@ -57,9 +57,17 @@ def test_zoo_train_writes_the_model_and_the_callbacks_tags(zoo_run):
     assert float(monitor[2].split(",")[0]) == pytest.approx(episode.value, rel=1e-5)  # the same episode total
 
 
-def test_zoo_enjoy_loads_the_model(zoo_run):
+def test_zoo_enjoy_replays_the_model_deterministically(zoo_run, capsys):
+    from sb3_mpqdpg.evaluation import run_episode
+
     main(["enjoy", "--algo", "mpqdpg", "--env", "RemusTracking-RT1-v0", "-f", str(zoo_run / "logs"), "--exp-id", "1",
-          "-n", "50", "--no-render", "--deterministic", "--num-threads", "1"])  # fmt: skip
+          "-n", "50", "--no-render", "--deterministic", "--num-threads", "1", "--seed", "3",
+          "--env-kwargs", "episode_steps:50"])  # fmt: skip
+    printed = [line for line in capsys.readouterr().out.splitlines() if line.startswith("Episode Reward:")]
+    assert len(printed) == 1  # one 50-step episode
+    model = MPQDPG.load(zoo_run / "logs" / "mpqdpg" / "RemusTracking-RT1-v0_1" / "RemusTracking-RT1-v0.zip")
+    expected = run_episode(model, gym.make("RemusTracking-RT1-v0", episode_steps=50), seed=3).total_reward
+    assert float(printed[0].split(":")[1]) == pytest.approx(expected, abs=0.006)  # enjoy prints 2 decimals
 
 
 def test_zoo_optimize_two_tiny_trials(tmp_path):
