@@ -49,7 +49,8 @@ def test_random_episode_reward_is_eq_15_and_observations_stay_in_bounds(trajecto
         assert reward == pytest.approx(-(e @ e + tau @ (0.001 * np.eye(2)) @ tau), rel=1e-12)
         # e_k is the error of the state the action was taken in, against d(k Ts)
         np.testing.assert_allclose(e, prev_state[:2] - env.reference(k * 0.1), atol=1e-12)
-        assert np.all(tau <= env.action_space.high + 1e-7) and np.all(tau >= env.action_space.low - 1e-7)
+        # eq. (4): the applied input is the action clipped to +-86 N, +-13.6 deg (what could break: a clip left out)
+        np.testing.assert_allclose(tau, np.clip(action, [-86.0, -math.radians(13.6)], [86.0, math.radians(13.6)]), atol=1e-6)
         assert np.all(np.abs(obs) <= 1.0) and np.all(np.isfinite(obs))
         assert -math.pi <= info["state"][2] <= math.pi
         prev_state = info["state"]
@@ -59,12 +60,53 @@ def test_random_episode_reward_is_eq_15_and_observations_stay_in_bounds(trajecto
     assert info["t"] == pytest.approx(100.0)
 
 
-def test_observation_is_eq_11_normalised():
-    env = RemusTrackingEnv("RT1")
+#: the documented normalisation bounds (docs/environment.md): positions over the trajectory's box, psi over
+#: +-pi, u over +-8 m/s, v and r over +-2
+BOUNDS = {"RT1": ((-30.0, 30.0), (-30.0, 30.0)), "RT2": ((-60.0, 60.0), (-30.0, 30.0))}
+
+
+@pytest.mark.parametrize("trajectory", ["RT1", "RT2"])
+def test_observation_is_eq_11_normalised_over_the_documented_bounds_and_clipped(trajectory):
+    env = RemusTrackingEnv(trajectory)
     obs, info = env.reset(seed=0)
-    raw = np.concatenate([info["state"], envs.rt1(0.0), envs.rt1(0.1)])
-    expected = 2 * (raw - env.obs_low) / (env.obs_high - env.obs_low) - 1
-    np.testing.assert_allclose(obs, expected, rtol=1e-6, atol=1e-6)
+    (xl, xh), (yl, yh) = BOUNDS[trajectory]
+    low = np.array([xl, yl, -math.pi, -8.0, -2.0, -2.0, xl, yl, xl, yl])
+    high = np.array([xh, yh, math.pi, 8.0, 2.0, 2.0, xh, yh, xh, yh])
+    reference = envs.rt1 if trajectory == "RT1" else envs.rt2
+    raw = np.concatenate([info["state"], reference(0.0), reference(0.1)])
+    np.testing.assert_allclose(obs, 2 * (raw - low) / (high - low) - 1, rtol=1e-6, atol=1e-6)
+    # outside the box: clipped to the Box's edge, the other values as they are
+    far, info = env.reset(options={"eta": [xh + 15.0, yl - 3.0, 0.5], "phi": [9.5, -0.1, 0.05]})
+    assert far[0] == 1.0 and far[1] == -1.0 and far[3] == 1.0
+    assert far[2] == pytest.approx(0.5 / math.pi) and far[4] == pytest.approx(-0.05) and far[5] == pytest.approx(0.025)
+    assert far.dtype == np.float32
+
+
+def test_reward_charges_the_cross_term_of_a_non_diagonal_H():
+    H = np.array([[0.002, 0.01], [0.01, 0.3]])
+    env = RemusTrackingEnv("RT1", H=H)
+    env.reset(options={"eta": [15.0, 0.5, 1.5], "phi": [1.2, 0.0, 0.0]})
+    thrust, rudder = 40.0, -0.2
+    _, reward, _, _, step = env.step(np.array([thrust, rudder]))
+    e = np.array([15.0, 0.5]) - envs.rt1(0.0)
+    expected = e @ e + 0.002 * thrust**2 + 2 * 0.01 * thrust * rudder + 0.3 * rudder**2  # tau' H tau, written out
+    assert reward == pytest.approx(-expected, rel=1e-12)
+    assert step["effort_cost"] == pytest.approx(0.002 * thrust**2 + 2 * 0.01 * thrust * rudder + 0.3 * rudder**2)
+    with pytest.raises(ValueError, match="symmetric"):
+        RemusTrackingEnv("RT1", H=np.array([[0.001, 0.01], [0.0, 0.001]]))
+
+
+def test_rt1_and_rt2_are_section_vs_formulas():
+    for t in (0.0, 3.7, 25.0, 61.3, 100.0):
+        radius = 15.0 - 0.1 * t
+        np.testing.assert_allclose(
+            envs.rt1(t), [radius * math.cos(math.pi * t / 20), radius * math.sin(math.pi * t / 20)], atol=1e-12
+        )
+        np.testing.assert_allclose(envs.rt2(t), [0.8 * t - 40.0, 10.0 * math.sin(math.pi * t / 25)], atol=1e-12)
+    env = RemusTrackingEnv("RT2")
+    env.reset(seed=0)
+    _, _, _, _, info = env.step(np.zeros(2))
+    np.testing.assert_allclose(info["reference"], [0.8 * 0.1 - 40.0, 10.0 * math.sin(math.pi * 0.1 / 25)])
 
 
 def test_same_seed_same_episode_and_paper_initial_ranges():

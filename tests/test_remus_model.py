@@ -100,13 +100,26 @@ def test_matrix_form_equals_scalar_form():
 
 
 def test_default_integrator_is_stable_and_accurate_under_full_thrust_and_rudder():
-    for tau in [(MAX_THRUST, MAX_RUDDER), (MAX_THRUST, -MAX_RUDDER), (-MAX_THRUST, MAX_RUDDER)]:
-        coarse = fine = (0.0, 0.0, 0.5, 1.2, 0.1, 0.0)
-        for _ in range(1000):  # 100 s
-            coarse = integrate(coarse, tau, 0.1)
-            fine = integrate(fine, tau, 0.1, method="rk4", substeps=40)
-        assert all(map(math.isfinite, coarse))
-        np.testing.assert_allclose(coarse, fine, atol=1e-4)
+    """Against an independent reference: SciPy's DOP853 on eq. (1)-(2) at rtol 1e-11, every second of 100 s."""
+    from scipy.integrate import solve_ivp
+
+    for tau in [(MAX_THRUST, MAX_RUDDER), (MAX_THRUST, -MAX_RUDDER), (-MAX_THRUST, MAX_RUDDER), (20.0, 0.1)]:
+        start = (0.0, 0.0, 0.5, 1.2, 0.1, 0.0)
+
+        def rhs(_t, s, tau=tau):
+            eta_dot, phi_dot = state_derivative(s[:3], s[3:], np.array(tau))
+            return np.concatenate([eta_dot, phi_dot])
+
+        reference = solve_ivp(rhs, (0.0, 100.0), start, method="DOP853", rtol=1e-11, atol=1e-12,
+                              t_eval=np.arange(0.0, 100.5, 1.0))  # fmt: skip
+        assert reference.success
+        state, worst = start, 0.0
+        for k in range(1, 1001):  # 100 s of the default rk4, 2 substeps
+            state = integrate(state, tau, 0.1)
+            if k % 10 == 0:
+                worst = max(worst, float(np.max(np.abs(np.array(state) - reference.y[:, k // 10]))))
+        assert all(map(math.isfinite, state))
+        assert worst < 5e-5, (tau, worst)  # measured <= 8e-6 (docs/environment.md: about 1e-4 m over an episode)
 
 
 def test_paper_single_euler_step_diverges_under_full_thrust_and_rudder():
