@@ -32,11 +32,11 @@ from pathlib import Path
 import gymnasium as gym
 import torch as th
 import yaml
-from stable_baselines3.common.callbacks import CheckpointCallback
 
 import sb3_mpqdpg  # noqa: F401  (registers the env ids)
 from envs.trajectories import FIXED_STARTS
 from sb3_mpqdpg import MPQDPG
+from sb3_mpqdpg.common.checkpoint import StepCheckpointCallback
 from sb3_mpqdpg.evaluation import plot_episodes, run_episode
 
 DEFAULT_CONF = Path(__file__).resolve().parents[1] / "zoo_configs" / "mpqdpg_tracking.yml"
@@ -147,8 +147,7 @@ def main(argv=None) -> dict[str, float]:
     remaining = args.timesteps - model.num_timesteps
     start = time.perf_counter()
     if remaining > 0:
-        checkpoint = CheckpointCallback(args.checkpoint_freq, str(checkpoints), name_prefix="mpqdpg",
-                                        save_replay_buffer=True)  # fmt: skip
+        checkpoint = StepCheckpointCallback(args.checkpoint_freq, str(checkpoints), name_prefix="mpqdpg")
         model.learn(remaining, callback=checkpoint, progress_bar=True, reset_num_timesteps=not args.resume,
                     tb_log_name=f"MPQDPG_{args.trajectory}")  # fmt: skip
     train_s = time.perf_counter() - start

@@ -126,10 +126,6 @@ def main(argv: list[str] | None = None) -> None:
             rl_zoo3.enjoy.enjoy()
 
 
-if __name__ == "__main__":
-    main()
-
-
 def _flag_value(argv: list[str], *names: str) -> str | None:
     for i, arg in enumerate(argv):
         for name in names:
@@ -207,3 +203,7 @@ def load_hyperparams(
         else:
             raise ValueError(f"{conf_file}: unknown noise_type {noise_type!r}")
     return params
+
+
+if __name__ == "__main__":
+    main()

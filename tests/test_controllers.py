@@ -209,7 +209,7 @@ def test_a_saved_model_goes_through_the_same_path(tmp_path):
         evaluate([str(tiny), f"tiny={tiny}"], "RemusTracking-RT1-v0", episodes=1, seed=0, out=None)
 
 
-def test_bad_names_and_arguments(tmp_path, rt1):
+def test_bad_names_and_arguments(tmp_path, rt1, capsys):
     with pytest.raises(ValueError, match="unknown controller"):
         make_controller("lqr", rt1)
     with pytest.raises(ValueError, match="RemusTracking"):
@@ -222,6 +222,16 @@ def test_bad_names_and_arguments(tmp_path, rt1):
         evaluate(["los-pid"], "RemusTracking-RT1-v0", episodes=0, seed=0, out=None)
     with pytest.raises(ValueError, match="start"):
         parse_start("1,2,3")
-    with pytest.raises(SystemExit):
+    with pytest.raises(ValueError, match="k_r"):
+        LOSPID(rt1, k_r=-0.5)
+    with pytest.raises(ValueError, match="u_min must be < u_max"):
+        LOSPID(rt1, u_min=2.0, u_max=1.0)
+    for gain in ("lam", "k_s", "gamma", "k_u", "gamma_u", "sigma"):
+        with pytest.raises(ValueError, match=gain):
+            RBFNN(rt1, **{gain: -1.0})
+    with pytest.raises(ValueError, match="terminal_weight"):
+        NMPC(rt1, terminal_weight=-1.0)
+    with pytest.raises(SystemExit) as exited:
         main(["no-such-controller", "--episodes", "1", "--out", str(tmp_path)])
+    assert exited.value.code == 2 and "unknown controller 'no-such-controller'" in capsys.readouterr().err
     assert sorted(CONTROLLERS) == ["los-pid", "nmpc", "pidnn", "rbf-nn"]

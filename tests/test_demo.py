@@ -2,6 +2,8 @@
 
 from pathlib import Path
 
+import numpy as np
+import torch as th
 import yaml
 
 from sb3_mpqdpg import MPQDPG
@@ -20,6 +22,21 @@ def test_demo_trains_evaluates_and_resumes(tmp_path):
     main(["--timesteps", "450", "--out", str(tmp_path), "--checkpoint-freq", "100", "--resume"])
     model = MPQDPG.load(tmp_path / "mpqdpg_RT1.zip")
     assert model.num_timesteps == 450
+    # against an uninterrupted 450-step run: the same policy at the checkpoint it resumed from, and the resumed
+    # run's replay buffer starts with the uninterrupted run's first 300 transitions (it went on, not over)
+    whole = tmp_path / "whole"
+    main(["--timesteps", "450", "--out", str(whole), "--checkpoint-freq", "100"])
+    at_300 = [MPQDPG.load(folder / "checkpoints" / "mpqdpg_300_steps.zip") for folder in (tmp_path, whole)]
+    for a, b in zip(*(m.policy.parameters() for m in at_300), strict=True):
+        assert th.equal(a, b)
+    resumed, uninterrupted = (folder / "checkpoints" / "mpqdpg_replay_buffer_400_steps.pkl" for folder in (tmp_path, whole))
+    model.load_replay_buffer(resumed)
+    buffer = model.replay_buffer
+    model.load_replay_buffer(uninterrupted)
+    assert buffer.size() == model.replay_buffer.size() == 400  # a checkpoint of step k holds k transitions
+    np.testing.assert_array_equal(buffer.observations[:300], model.replay_buffer.observations[:300])
+    np.testing.assert_array_equal(buffer.actions[:300], model.replay_buffer.actions[:300])
+    assert at_300[0].num_timesteps == 300 and at_300[0]._n_updates == 300 - at_300[0].learning_starts  # and its update
     # the default is the tracking formulation's config, and the model's env options are saved beside it
     assert model.observation_space.shape == (19,)
     assert saved_env_kwargs(tmp_path / "mpqdpg_RT1.zip") == {"observation": "tracking", "reward": "log"}

@@ -330,6 +330,15 @@ def test_a_killed_run_resumes_from_its_checkpoint(tmp_path):
     assert [int(r["timesteps"]) for r in rows] == [60 * i for i in range(1, 9)]  # continued, not restarted
     assert result["resumes"] == 1 and result["episodes"] == 8
     assert float(rows[-1]["wall_time"]) >= float(before[-1]["wall_time"])
+    # and what an uninterrupted run writes, but for the wall times
+    whole = tmp_path / "whole"
+    run_spec(spec, whole, executor="serial")
+    for name in ("episodes.csv", "eval.csv"):
+        kept, uninterrupted = (
+            [{k: v for k, v in r.items() if k != "wall_time"} for r in read_rows(f / name)]
+            for f in (folder, cfg.folder(whole))
+        )
+        assert kept == uninterrupted, name
 
 
 def test_a_finished_run_is_extended_when_the_spec_asks_for_more_episodes(tmp_path):

@@ -83,11 +83,13 @@ def test_zoo_optimize_two_tiny_trials(tmp_path):
     assert {"n_actors", "n_critics", "critic_selection", "actor_learning_rate"} <= set(done[0].params)
 
 
-def test_zoo_errors(tmp_path):
-    with pytest.raises(SystemExit):
+def test_zoo_errors(tmp_path, capsys):
+    with pytest.raises(SystemExit) as exited:
         main(["train", "--algo", "nope", "--env", "Pendulum-v1"])
-    with pytest.raises(SystemExit):
+    assert exited.value.code == 2 and "invalid choice: 'nope'" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exited:
         main(["fly"])
+    assert exited.value.code == 2 and "usage: python -m sb3_mpqdpg.zoo {train,enjoy,optimize}" in capsys.readouterr().err
     conf = tmp_path / "only_pendulum.yml"
     conf.write_text("Pendulum-v1:\n  n_timesteps: 100\n  policy: 'MlpPolicy'\n")
     with pytest.raises(ValueError, match="Hyperparameters not found"):
@@ -185,3 +187,23 @@ def test_zoo_train_and_enjoy_use_the_configs_env_kwargs(tmp_path):
     # enjoy builds the env from args.yml: a 10-value observation would not fit the policy
     main(["enjoy", "--algo", "mpqdpg", "--env", "RemusTracking-RT2-v0", "-f", str(tmp_path / "logs"), "--exp-id", "1",
           "-n", "20", "--no-render", "--deterministic", "--num-threads", "1"])  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("argv", "code", "message"),
+    [
+        (["sb3_mpqdpg.zoo", "train", "--algo", "nope", "--env", "Pendulum-v1"], 2, "invalid choice: 'nope'"),
+        (["sb3_mpqdpg.evaluate", "--help"], 0, "usage:"),
+        (["sb3_mpqdpg.demo", "--help"], 0, "usage:"),
+        (["sb3_mpqdpg.diagnostics", "--help"], 0, "usage:"),
+        (["sb3_mpqdpg.experiments", "--help"], 0, "usage:"),
+    ],
+)
+def test_every_command_line_runs_as_a_module(argv, code, message):
+    """``python -m ...`` as a user types it: the module's ``__main__`` block comes after everything ``main`` uses."""
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-m", *argv], capture_output=True, text=True, cwd=CONFIGS.parent, timeout=120)
+    assert done.returncode == code, done.stderr[-2000:]
+    assert message in done.stdout + done.stderr
