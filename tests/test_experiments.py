@@ -611,7 +611,7 @@ def test_published_specs_load():
         expected = longer[name] if cfg.episodes != 2500 else dataclasses.replace(longer[name], episodes=2500)
         assert cfg == expected, name
     assert {n for n in longer if n.startswith("RT2/")} == set(longest)
-    for name in ("paper.yml", "publish.yml", "pilot.yml", "learns_better.yml"):
+    for name in ("paper.yml", "publish.yml", "pilot.yml", "learns_better.yml", "tracking.yml"):
         spec = load_spec(REPO / "experiments" / name)
         assert spec.runs()
     paper = load_spec(REPO / "experiments" / "paper.yml")

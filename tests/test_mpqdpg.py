@@ -147,6 +147,51 @@ def test_one_gradient_step_changes_exactly_one_critic_and_one_actor(selection):
                 assert not th.equal(before[name], after[name]), name
 
 
+def test_the_actor_step_goes_through_the_chosen_critic_eq_25():
+    """One gradient step: the drawn actor moves by Adam's first step on grad -mean Q_c(s, mu_a(s)), c the critic
+    EABE chose (after its own update, which comes first); through another critic it would move otherwise."""
+    import copy
+
+    fresh = make(n=3, m=3, seed=2, learning_starts=1000)
+    fresh.learn(64)  # the buffer filled, no gradient step yet: the next is every member's first
+    actors_before = copy.deepcopy(fresh.actor.members)
+    counts = fresh.critic_selection_counts.copy()
+    state = np.random.get_state()
+    fresh.train(gradient_steps=1, batch_size=32)
+    (c,) = np.flatnonzero(fresh.critic_selection_counts - counts)
+    np.random.set_state(state)  # the same draws: the batch, then the actor
+    data = fresh.replay_buffer.sample(32)
+    a = int(np.random.randint(3))
+    assert a == fresh.last_actor_index
+
+    def first_adam_step(critic):
+        actor = copy.deepcopy(actors_before[a])
+        loss = -critic(data.observations, actor(data.observations)).mean()
+        grads = th.autograd.grad(loss, list(actor.parameters()))
+        lr = fresh.policy.actor_optimizers[a].param_groups[0]["lr"]
+        return [p.detach() - lr * g / (g.abs() + 1e-8) for p, g in zip(actor.parameters(), grads, strict=True)]
+
+    expected = first_adam_step(fresh.critic.members[c])
+    for got, want in zip(fresh.actor.members[a].parameters(), expected, strict=True):
+        th.testing.assert_close(got.detach(), want, rtol=0, atol=1e-7)
+    other = first_adam_step(fresh.critic.members[(c + 1) % 3])
+    assert not all(
+        th.allclose(p.detach(), q, atol=1e-7) for p, q in zip(fresh.actor.members[a].parameters(), other, strict=True)
+    )
+
+
+def test_the_actor_to_update_is_drawn_uniformly():
+    model = make(env="Pendulum-v1", n=4, m=2, seed=0, policy_kwargs={"net_arch": [4]})
+    model.learn(40)
+    draws = []
+    for _ in range(2000):
+        model.train(gradient_steps=1, batch_size=4)
+        draws.append(model.last_actor_index)
+    counts = np.bincount(draws, minlength=4)
+    chi2 = float(((counts - 500.0) ** 2 / 500.0).sum())
+    assert chi2 < 16.27, counts  # the chi-square 0.999 quantile with 3 degrees of freedom
+
+
 def critic_sequence(seed, steps=30):
     model = make(n=2, m=4, seed=seed, critic_selection="random")
     model.learn(40)
@@ -241,12 +286,18 @@ def test_save_load_round_trip_and_continue(tmp_path):
     np.testing.assert_array_equal(loaded.predict(obs, deterministic=True)[0], expected)
     assert loaded.last_actor_index == model.last_actor_index
     np.testing.assert_array_equal(loaded.critic_selection_counts, model.critic_selection_counts)
-    for a, b in zip(model.policy.critic_optimizers, loaded.policy.critic_optimizers, strict=True):
+    optimizers = zip(model.policy.critic_optimizers + model.policy.actor_optimizers,
+                     loaded.policy.critic_optimizers + loaded.policy.actor_optimizers, strict=True)  # fmt: skip
+    for a, b in optimizers:  # every member's Adam moments and step count, the actors' too
         sa, sb = a.state_dict()["state"], b.state_dict()["state"]
-        assert all(th.equal(sa[k]["exp_avg"], sb[k]["exp_avg"]) for k in sa)
+        assert sa.keys() == sb.keys() and len(sa) > 0
+        for k in sa:
+            assert all(th.equal(sa[k][name], sb[k][name]) for name in ("exp_avg", "exp_avg_sq", "step"))
     loaded.set_env(make_vec_env("Pendulum-v1", n_envs=1, seed=1))
     loaded.load_replay_buffer(tmp_path / "buffer")
-    assert loaded.replay_buffer.size() == model.replay_buffer.size()
+    assert loaded.replay_buffer.size() == model.replay_buffer.size() == 150
+    for field in ("observations", "next_observations", "actions", "rewards", "dones"):
+        np.testing.assert_array_equal(getattr(loaded.replay_buffer, field)[:150], getattr(model.replay_buffer, field)[:150])
     loaded.learn(60, reset_num_timesteps=False)
     assert loaded.num_timesteps == 210
     # the batched path still sees the trained weights after loading and training
