@@ -104,6 +104,11 @@ class RemusCoefficients:
         )  # fmt: skip
 
 
+def wrap_angle(angle: float) -> float:
+    """``angle`` wrapped to [-pi, pi)."""
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
 def saturate(tau: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
     """The paper's sat() (eq. 4), element-wise: ``low <= sat(tau) <= high``."""
     return np.minimum(np.maximum(tau, low), high)

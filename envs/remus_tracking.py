@@ -14,7 +14,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from envs.remus import INTEGRATORS, MAX_RUDDER, MAX_THRUST, RemusCoefficients, _integrate
+from envs.remus import INTEGRATORS, MAX_RUDDER, MAX_THRUST, RemusCoefficients, _integrate, wrap_angle
 from envs.trajectories import (
     PAPER_TASKS,
     RANDOM_FAMILIES,
@@ -49,10 +49,6 @@ INTEGRAL_SCALE = 1.0
 #: ``trajectory="random"``: the normalisation box the paper's observation would need (it is refused there),
 #: kept for rendering and for :meth:`RemusTrackingEnv.normalize_observation`: 2 m/s for 100 s from the origin.
 RANDOM_POSITION_BOUNDS = ((-250.0, 250.0), (-250.0, 250.0))
-
-
-def _wrap_angle(angle: float) -> float:
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
 class RemusTrackingEnv(gym.Env):
@@ -421,7 +417,7 @@ class RemusTrackingEnv(gym.Env):
                 if value.shape != (3,) or not np.all(np.isfinite(value)):
                     raise ValueError(f"reset option {key!r} must be 3 finite numbers, got {options[key]!r}")
                 state[sl] = value
-        state[2] = _wrap_angle(state[2])
+        state[2] = wrap_angle(state[2])
         self._state = tuple(float(s) for s in state)
         self._k = 0
         self._path = [(self._state[0], self._state[1])]
@@ -472,7 +468,7 @@ class RemusTrackingEnv(gym.Env):
             and dx * dx + dy * dy <= ENVELOPE_DISTANCE**2
         )
         if finite:  # a non-finite state is never shown: the last finite one stays
-            self._state = (new[0], new[1], _wrap_angle(new[2]), new[3], new[4], new[5])
+            self._state = (new[0], new[1], wrap_angle(new[2]), new[3], new[4], new[5])
         if self.integral_time is not None:
             a = self._integral_decay
             ix, iy = self._integral

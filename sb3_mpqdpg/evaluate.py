@@ -33,13 +33,14 @@ import numpy as np
 
 import sb3_mpqdpg  # noqa: F401  (registers the env ids)
 from envs.trajectories import PAPER_FIXED_START
+from sb3_mpqdpg.algorithms import ALGORITHM_NAMES, algorithm_class
 from sb3_mpqdpg.callbacks import episode_metrics
 from sb3_mpqdpg.controllers import CONTROLLERS, make_controller
 from sb3_mpqdpg.evaluation import EpisodeRecord, plot_episodes, run_episode
 
 
 #: the ``algo:`` prefixes of a saved model (no prefix: MPQDPG)
-ALGOS = ("mpqdpg", "ddpg", "td3", "ddpg_paper")
+ALGOS = ALGORITHM_NAMES
 
 
 def split_algo(spec: str) -> tuple[str, str]:
@@ -50,16 +51,10 @@ def split_algo(spec: str) -> tuple[str, str]:
 
 def load_model(spec: str) -> Any:
     """``[algo:]path.zip`` to a loaded SB3 model (MPQDPG by default)."""
-    from stable_baselines3 import DDPG, TD3
-
-    from sb3_mpqdpg import MPQDPG
-    from sb3_mpqdpg.baselines import PaperDDPG
-
-    algos = {"mpqdpg": MPQDPG, "ddpg": DDPG, "td3": TD3, "ddpg_paper": PaperDDPG}
     algo, path = split_algo(spec)
     if not Path(path).exists() and not Path(path + ".zip").exists():
         raise ValueError(f"no saved model at {path!r} (and {spec!r} is not a controller: {sorted(CONTROLLERS)})")
-    return algos[algo].load(path, device="cpu")
+    return algorithm_class(algo).load(path, device="cpu")
 
 
 def saved_env_kwargs(path: str | Path) -> dict[str, Any]:

@@ -34,9 +34,9 @@ import optuna
 from stable_baselines3.common.noise import NormalActionNoise, OrnsteinUhlenbeckActionNoise
 
 import sb3_mpqdpg  # noqa: F401  (registers the env ids)
-from sb3_mpqdpg.baselines import PaperDDPG
+from sb3_mpqdpg.algorithms import algorithm_class
 from sb3_mpqdpg.common.denormals import flush_denormals
-from sb3_mpqdpg.mpqdpg import MPQDPG, ornstein_uhlenbeck_noise
+from sb3_mpqdpg.mpqdpg import ornstein_uhlenbeck_noise
 
 COMMANDS = ("train", "enjoy", "optimize")
 
@@ -93,8 +93,8 @@ def register_with_zoo() -> None:
     from rl_zoo3.hyperparams_opt import sample_td3_params
 
     # rl_zoo3.train, .enjoy and .exp_manager imported these very dicts by name
-    rl_zoo3.utils.ALGOS["mpqdpg"] = MPQDPG
-    rl_zoo3.utils.ALGOS["ddpg_paper"] = PaperDDPG
+    for name in ("mpqdpg", "ddpg_paper"):  # ours; rl_zoo3 has ddpg and td3
+        rl_zoo3.utils.ALGOS[name] = algorithm_class(name)
     rl_zoo3.hyperparams_opt.HYPERPARAMS_SAMPLER["mpqdpg"] = sample_mpqdpg_params
     rl_zoo3.hyperparams_opt.HYPERPARAMS_SAMPLER["ddpg_paper"] = sample_td3_params
     rl_zoo3.hyperparams_opt.HYPERPARAMS_CONVERTER["mpqdpg"] = rl_zoo3.hyperparams_opt.convert_offpolicy_params

@@ -104,3 +104,15 @@ def test_a_spec_file_that_is_not_a_spec(tmp_path):
     with pytest.raises(ValueError, match=r"missing \['seeds', 'trajectories', 'variants'\]"):
         load_spec(partial)
     assert gym.make("RemusTracking-RT1-v0") is not None  # the registry is intact after the failures
+
+
+def test_one_table_of_algorithms_for_every_script():
+    from stable_baselines3 import TD3
+
+    from sb3_mpqdpg.algorithms import ALGORITHM_NAMES, algorithm_class
+    from sb3_mpqdpg.evaluate import ALGOS
+    from sb3_mpqdpg.experiments.spec import ALGOS as SPEC_ALGOS
+
+    assert ALGOS == SPEC_ALGOS == ALGORITHM_NAMES and algorithm_class("td3") is TD3
+    with pytest.raises(ValueError, match="unknown algorithm 'sac'"):
+        algorithm_class("sac")

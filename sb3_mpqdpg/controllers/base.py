@@ -43,10 +43,6 @@ def steady_turn_radius(coeffs: RemusCoefficients = RemusCoefficients(), rudder: 
     return math.hypot(s[3], s[4]) / abs(s[5])
 
 
-def wrap_angle(angle: float) -> float:
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
-
-
 class TrackingController:
     """Base class: subclasses implement :meth:`control` (raw time and state to a physical action)."""
 

@@ -10,7 +10,8 @@ from collections.abc import Iterator
 import gymnasium as gym
 import numpy as np
 
-from sb3_mpqdpg.controllers.base import TrackingController, wrap_angle
+from envs.remus import wrap_angle
+from sb3_mpqdpg.controllers.base import TrackingController
 
 #: Appendix B: learning rates of the two groups of weights (input-hidden, hidden-output).
 LR_INPUT_HIDDEN = 0.005

@@ -7,7 +7,8 @@ import itertools
 import gymnasium as gym
 import numpy as np
 
-from sb3_mpqdpg.controllers.base import TrackingController, wrap_angle
+from envs.remus import wrap_angle
+from sb3_mpqdpg.controllers.base import TrackingController
 
 
 class RBFNetwork:

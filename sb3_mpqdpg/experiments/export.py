@@ -28,6 +28,7 @@ from typing import Any
 
 import yaml
 
+from sb3_mpqdpg.algorithms import algorithm_class
 from sb3_mpqdpg.experiments.runner import best_evaluated, run_env_kwargs
 from sb3_mpqdpg.experiments.spec import RunConfig, Spec
 
@@ -87,11 +88,10 @@ def export_agent(spec: Spec, out: str | Path, variant: str, trajectory: str, to:
     if not (isinstance(exp_id, int) and exp_id >= 1):
         raise ValueError(f"exp_id must be an integer >= 1, got {exp_id!r}")
     from sb3_mpqdpg.common.saving import save_policy_only
-    from sb3_mpqdpg.experiments.runner import _algo_class
 
     out = Path(out)
     cfg, info = best_run(spec, out, variant, trajectory)
-    model = _algo_class(cfg.algo).load(cfg.folder(out) / "best_model.zip", device="cpu", buffer_size=1)
+    model = algorithm_class(cfg.algo).load(cfg.folder(out) / "best_model.zip", device="cpu", buffer_size=1)
     folder = agent_folder(to, cfg.algo, cfg.env_id, exp_id)
     (folder / cfg.env_id).mkdir(parents=True, exist_ok=True)
     path = folder / f"{cfg.env_id}.zip"
@@ -127,9 +127,8 @@ def _replay(cfg: RunConfig, path: Path) -> dict[str, float]:
 
     from envs.trajectories import FIXED_STARTS
     from sb3_mpqdpg.evaluation import run_episode
-    from sb3_mpqdpg.experiments.runner import _algo_class
 
-    agent = _algo_class(cfg.algo).load(path, device="cpu")
+    agent = algorithm_class(cfg.algo).load(path, device="cpu")
     record = run_episode(agent, gym.make(cfg.env_id, **run_env_kwargs(cfg)), seed=0, options=FIXED_STARTS[cfg.trajectory])
     return {key: round(float(value), 3) for key, value in record.summary().items()}
 

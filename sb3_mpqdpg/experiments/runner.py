@@ -61,6 +61,7 @@ from typing import Any
 import numpy as np
 
 from envs.trajectories import PAPER_FIXED_START
+from sb3_mpqdpg.algorithms import algorithm_class
 from sb3_mpqdpg.experiments.spec import REPO_ROOT, RunConfig, Spec
 
 EPISODE_FIELDS = ["episode", "timesteps", "total_reward", "rms_error", "wall_time"]
@@ -70,15 +71,6 @@ LIVE_EVAL_FILE = "eval_live.csv"
 REBUILD_FOLDER = "rebuild"  # a run trained again from episode 0 to rebuild its checkpoint (run_one's rebuild)
 CHECKPOINT_FILES = ("model.zip", "replay_buffer.pkl")  # what checkpoint/ holds beside state.json ...
 RANDOM_STATE_FILE = "random_state.pkl"  # ... and this (none in an earlier runner's checkpoints)
-
-
-def _algo_class(algo: str):
-    from stable_baselines3 import DDPG, TD3
-
-    from sb3_mpqdpg import MPQDPG
-    from sb3_mpqdpg.baselines import PaperDDPG
-
-    return {"mpqdpg": MPQDPG, "ddpg_paper": PaperDDPG, "ddpg": DDPG, "td3": TD3}[algo]
 
 
 def _save_random_state(model, ckpt: Path) -> None:
@@ -387,7 +379,7 @@ def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild:
             path.unlink()
     _write_json(folder / "config.json", _recorded(cfg))
 
-    algo = _algo_class(cfg.algo)
+    algo = algorithm_class(cfg.algo)
     env_kwargs = run_env_kwargs(cfg)
     resumed = state["episodes"] > 0
     saved = _load_random_state(ckpt) if resumed else None

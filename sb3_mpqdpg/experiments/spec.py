@@ -58,8 +58,10 @@ from typing import Any
 
 import yaml
 
+from sb3_mpqdpg.algorithms import ALGORITHM_NAMES
+
 REPO_ROOT = Path(__file__).resolve().parents[2]
-ALGOS = ("mpqdpg", "ddpg_paper", "ddpg", "td3")
+ALGOS = ALGORITHM_NAMES
 #: what a run trains on (``RemusTracking-<trajectory>-v0``): the paper's two references, or ours, a new
 #: reference drawn at every reset (``trajectory="random"``)
 TRAJECTORIES = ("RT1", "RT2", "Random")
