@@ -36,7 +36,7 @@ from envs.trajectories import PAPER_FIXED_START
 from sb3_mpqdpg.algorithms import ALGORITHM_NAMES, algorithm_class
 from sb3_mpqdpg.callbacks import episode_metrics
 from sb3_mpqdpg.controllers import CONTROLLERS, make_controller
-from sb3_mpqdpg.evaluation import EpisodeRecord, plot_episodes, run_episode
+from sb3_mpqdpg.evaluation import EpisodeRecord, plot_episodes, run_episodes
 
 
 #: the ``algo:`` prefixes of a saved model (no prefix: MPQDPG)
@@ -135,7 +135,7 @@ def evaluate(specs: list[str], env_id: str, episodes: int, seed: int, start: dic
         name, controller = build(spec, env)
         if name in results:
             raise ValueError(f"two controllers are named {name!r}: give one a label, LABEL=path.zip")
-        results[name] = [run_episode(controller, env, seed=seed + i, options=start) for i in range(episodes)]
+        results[name] = run_episodes(controller, env, [(seed + i, start) for i in range(episodes)])
     space = gym.make(env_id, **env_kwargs).action_space
     low, high = space.low.astype(np.float64), space.high.astype(np.float64)
     rows = []

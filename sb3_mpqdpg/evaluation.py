@@ -51,34 +51,91 @@ class EpisodeRecord:
         return {"total_reward": self.total_reward, "rms_error": self.rms_error, "max_error": self.max_error}
 
 
+class _Recorder:
+    """What one episode's steps leave in ``info``, gathered into an :class:`EpisodeRecord`."""
+
+    def __init__(self, obs: np.ndarray, info: dict):
+        self.obs = obs
+        self.times, self.states, self.refs = [info["t"]], [info["state"]], [info["reference"]]
+        self.errors, self.taus, self.rewards, self.observations = [], [], [], []
+        self.diverged = False
+
+    def step(self, obs: np.ndarray, reward: float, info: dict) -> None:
+        self.observations.append(self.obs)
+        self.obs = obs
+        self.times.append(info["t"])
+        self.states.append(info["state"])
+        self.refs.append(info["reference"])
+        self.errors.append(info["tracking_error"])
+        self.taus.append(info["tau"])
+        self.rewards.append(info.get("paper_reward", reward))  # eq. (15), whatever the env's training reward
+        self.diverged = bool(info["diverged"])
+
+    def record(self) -> EpisodeRecord:
+        return EpisodeRecord(np.array(self.times), np.array(self.states), np.array(self.refs), np.array(self.errors),
+                             np.array(self.taus), np.array(self.rewards), self.diverged, np.array(self.observations))  # fmt: skip
+
+
 def run_episode(controller: Any, env: gym.Env, seed: int | None = None, options: dict | None = None) -> EpisodeRecord:
-    """Run one deterministic episode of ``controller`` on a RemusTracking ``env`` (not vectorised)."""
+    """Run one deterministic episode of ``controller`` on a RemusTracking ``env``."""
     obs, info = env.reset(seed=seed, options=options)
-    times, states, refs = [info["t"]], [info["state"]], [info["reference"]]
-    errors, taus, rewards, observations = [], [], [], []
-    done, diverged = False, False
+    recorder = _Recorder(obs, info)
+    done = False
     while not done:
-        observations.append(obs)
-        action, _ = controller.predict(obs, deterministic=True)
+        action, _ = controller.predict(recorder.obs, deterministic=True)
         obs, reward, terminated, truncated, info = env.step(action)
-        times.append(info["t"])
-        states.append(info["state"])
-        refs.append(info["reference"])
-        errors.append(info["tracking_error"])
-        taus.append(info["tau"])
-        rewards.append(info.get("paper_reward", reward))  # eq. (15), whatever the env's training reward
-        diverged = bool(info["diverged"])
+        recorder.step(obs, reward, info)
         done = terminated or truncated
-    return EpisodeRecord(
-        np.array(times),
-        np.array(states),
-        np.array(refs),
-        np.array(errors),
-        np.array(taus),
-        np.array(rewards),
-        diverged,
-        np.array(observations),
-    )
+    return recorder.record()
+
+
+def run_episodes(controller: Any, env: gym.Env, starts: list[tuple[int | None, dict | None]]) -> list[EpisodeRecord]:
+    """The episodes of ``starts`` (``(seed, options)`` pairs, as :func:`run_episode` takes them) side by side.
+
+    Each start runs on its own copy of ``env``; at every step the episodes still running get their actions from
+    one ``predict`` on the ``[N, obs]`` batch (a learned agent: one forward pass for all), and an episode that
+    ends early (divergence) drops out of the batch. A classical controller acts through its ``batched`` view
+    (one array expression for LOS-PID, a clone per env otherwise); one that has none (NMPC) runs the starts
+    one after another. Each record is :func:`run_episode`'s for that start (classical controllers to 1e-9
+    relative; a learned agent's batched matrix products may round differently: tests/test_batched_evaluation.py).
+    """
+    import copy
+
+    if len(starts) > 1:
+        envs = [copy.deepcopy(_without_checkers(env)) for _ in starts]
+        batched = controller.batched(envs) if hasattr(controller, "batched") else None
+        if batched is not None or not hasattr(controller, "batched"):  # a learned agent: predict on the batch
+            return _side_by_side(controller, batched, envs, starts)
+    return [run_episode(controller, env, seed=seed, options=options) for seed, options in starts]
+
+
+def _without_checkers(env: gym.Env) -> gym.Env:
+    """``env`` without the wrappers ``gym.make`` adds that only check calls (they change no observation,
+    reward or ending): a step costs ~17 us, and they would add as much again."""
+    from gymnasium.wrappers import OrderEnforcing, PassiveEnvChecker
+
+    while isinstance(env, (OrderEnforcing, PassiveEnvChecker)):
+        env = env.env
+    return env
+
+
+def _side_by_side(controller: Any, batched: Any, envs: list[gym.Env], starts: list) -> list[EpisodeRecord]:
+    recorders = [_Recorder(*e.reset(seed=seed, options=options)) for e, (seed, options) in zip(envs, starts, strict=True)]
+    active = list(range(len(starts)))
+    while active:
+        observations = np.stack([recorders[i].obs for i in active])
+        if batched is not None:
+            actions = batched.act(active, observations)
+        else:
+            actions, _ = controller.predict(observations, deterministic=True)
+        still = []
+        for i, action in zip(active, actions, strict=True):
+            obs, reward, terminated, truncated, info = envs[i].step(action)
+            recorders[i].step(obs, reward, info)
+            if not (terminated or truncated):
+                still.append(i)
+        active = still
+    return [r.record() for r in recorders]
 
 
 def line_styles(n: int) -> list[tuple[str, str]]:

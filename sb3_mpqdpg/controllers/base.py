@@ -99,12 +99,79 @@ class TrackingController:
         compensation), the desired speed ``|v_cmd|`` and the reference's course rate (curvature
         feed-forward, ``(v_d x a_d) / |v_d|^2``).
         """
-        x, y, _psi, u, v, _r = state
         d, vd, ad = self.reference(t)
-        e = np.array([x, y]) - d
-        v_cmd = vd - k_pos * e / math.sqrt(1.0 + (k_pos * float(np.hypot(*e)) / v_corr_max) ** 2)
-        sideslip = math.atan2(v, u) if abs(u) > 1e-3 else 0.0
-        psi_d = math.atan2(v_cmd[1], v_cmd[0]) - sideslip
-        speed = float(np.hypot(*vd))
-        course_rate = float(vd[0] * ad[1] - vd[1] * ad[0]) / max(speed, 1e-6) ** 2
-        return psi_d, float(np.hypot(*v_cmd)), course_rate
+        psi_d, speed, course_rate = guidance_many(np.asarray(state)[None], d[None], vd[None], ad[None], k_pos, v_corr_max)
+        return float(psi_d[0]), float(speed[0]), float(course_rate[0])
+
+    # -- many envs at once (sb3_mpqdpg.evaluation.run_episodes) ---------------------------
+    def for_env(self, env: gym.Env) -> TrackingController:
+        """This controller, with its gains and tuned weights, on another env (its own episode state)."""
+        import copy
+
+        return copy.deepcopy(self, {id(self.env): env.unwrapped})
+
+    def batched(self, envs: list[gym.Env]) -> BatchedController | None:
+        """The controller on ``envs`` side by side (None: it runs only one episode at a time)."""
+        return BatchedController(self, envs)
+
+    #: whether :meth:`control_many` is vectorised; otherwise a :class:`BatchedController` runs one clone per env
+    vectorised = False
+
+    def control_many(self, t: float, states: np.ndarray, d: np.ndarray, vd: np.ndarray, ad: np.ndarray) -> np.ndarray:
+        """Inputs ``[N, 2]`` for the states ``[N, 6]`` at time ``t``, the references' positions, velocities and
+        accelerations ``[N, 2]`` (``vectorised`` controllers only)."""
+        raise NotImplementedError
+
+
+def guidance_many(states: np.ndarray, d: np.ndarray, vd: np.ndarray, ad: np.ndarray, k_pos: float,
+                  v_corr_max: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
+    """:meth:`TrackingController.guidance` of ``N`` states ``[N, 6]`` against their references ``[N, 2]``: the
+    desired yaw, the desired speed and the reference's course rate, each ``[N]``."""
+    u, v = states[:, 3], states[:, 4]
+    e = states[:, :2] - d
+    scale = np.sqrt(1.0 + (k_pos * np.hypot(e[:, 0], e[:, 1]) / v_corr_max) ** 2)
+    v_cmd = vd - k_pos * e / scale[:, None]
+    sideslip = np.where(np.abs(u) > 1e-3, np.arctan2(v, u), 0.0)
+    psi_d = np.arctan2(v_cmd[:, 1], v_cmd[:, 0]) - sideslip
+    speed = np.hypot(vd[:, 0], vd[:, 1])
+    course_rate = (vd[:, 0] * ad[:, 1] - vd[:, 1] * ad[:, 0]) / np.maximum(speed, 1e-6) ** 2
+    return psi_d, np.hypot(v_cmd[:, 0], v_cmd[:, 1]), course_rate
+
+
+def wrap_angles(angles: np.ndarray) -> np.ndarray:
+    """:func:`envs.remus.wrap_angle` of an array."""
+    return (angles + math.pi) % (2.0 * math.pi) - math.pi
+
+
+class BatchedController:
+    """A controller on ``N`` envs stepped side by side: one call gives every active env its input.
+
+    A ``vectorised`` controller (LOS-PID) computes all inputs in one array expression; any other runs one clone
+    per env (:meth:`TrackingController.for_env`), each with its own episode state (PIDNN's integrators, RBF-NN's
+    adaptive weights). Either gives each env the input the controller alone would give it.
+    """
+
+    def __init__(self, controller: TrackingController, envs: list[gym.Env]):
+        self.controller = controller
+        self.clones = [controller.for_env(env) for env in envs]
+        self.envs = [clone.env for clone in self.clones]
+
+    def act(self, indices: list[int], observations: np.ndarray) -> np.ndarray:
+        """Inputs ``[len(indices), 2]`` (float32, saturated) for the envs ``indices`` (all at the same time)."""
+        if not self.controller.vectorised:
+            return np.stack([self.clones[i].predict(obs)[0] for i, obs in zip(indices, observations, strict=True)])
+        clones = [self.clones[i] for i in indices]
+        t = clones[0].env.time
+        references = [clone.reference(t) for clone in self._distinct(clones)]
+        d, vd, ad = (np.stack(parts) for parts in zip(*references, strict=True))
+        if len(references) == 1:  # every env tracks the same reference
+            d, vd, ad = (np.repeat(x, len(clones), axis=0) for x in (d, vd, ad))
+        states = np.stack([clone.env.state for clone in clones])
+        actions = np.clip(self.controller.control_many(t, states, d, vd, ad), self.controller.low, self.controller.high)
+        return actions.astype(np.float32)
+
+    @staticmethod
+    def _distinct(clones: list[TrackingController]) -> list[TrackingController]:
+        """One clone if every env has the same reference (the paper's trajectories), else each."""
+        first = clones[0].env.reference
+        return clones[:1] if all(clone.env.reference is first for clone in clones) else clones

@@ -7,8 +7,7 @@ import math
 import gymnasium as gym
 import numpy as np
 
-from envs.remus import wrap_angle
-from sb3_mpqdpg.controllers.base import TrackingController
+from sb3_mpqdpg.controllers.base import TrackingController, guidance_many, wrap_angles
 
 
 class LOSPID(TrackingController):
@@ -46,11 +45,17 @@ class LOSPID(TrackingController):
         self.k_pos, self.v_corr_max, self.k_psi, self.k_r = k_pos, v_corr_max, k_psi, k_r
         self.k_u, self.u_min, self.u_max = k_u, u_min, u_max
 
+    vectorised = True
+
     def control(self, t: float, state: np.ndarray) -> np.ndarray:
-        _x, _y, psi, u, _v, r = state
-        psi_d, speed_cmd, r_ff = self.guidance(t, state, self.k_pos, self.v_corr_max)
-        r_cmd = r_ff + self.k_psi * wrap_angle(psi_d - psi)
-        delta = -self.rudder_ff / max(u, self.u_min) * r_cmd - self.k_r * (r_cmd - r)
-        u_d = min(max(speed_cmd, self.u_min), self.u_max)
-        thrust = self.drag * u_d * abs(u_d) + self.m1 * self.k_u * (u_d - u)
-        return np.array([thrust, delta])
+        d, vd, ad = self.reference(t)
+        return self.control_many(t, np.asarray(state)[None], d[None], vd[None], ad[None])[0]
+
+    def control_many(self, t: float, states: np.ndarray, d: np.ndarray, vd: np.ndarray, ad: np.ndarray) -> np.ndarray:
+        psi, u, r = states[:, 2], states[:, 3], states[:, 5]
+        psi_d, speed_cmd, r_ff = guidance_many(states, d, vd, ad, self.k_pos, self.v_corr_max)
+        r_cmd = r_ff + self.k_psi * wrap_angles(psi_d - psi)
+        delta = -self.rudder_ff / np.maximum(u, self.u_min) * r_cmd - self.k_r * (r_cmd - r)
+        u_d = np.clip(speed_cmd, self.u_min, self.u_max)
+        thrust = self.drag * u_d * np.abs(u_d) + self.m1 * self.k_u * (u_d - u)
+        return np.stack([thrust, delta], axis=1)

@@ -73,6 +73,10 @@ class NMPC(TrackingController):
         self._guide = LOSPID(env)
         self.failures = 0
 
+    def batched(self, envs):
+        """None: one IPOPT problem at a time, so ``run_episodes`` runs NMPC's episodes one after another."""
+        return None
+
     def reset(self) -> None:
         self._guess: tuple[np.ndarray, np.ndarray] | None = None
 

@@ -343,7 +343,7 @@ def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild:
     import sb3_mpqdpg  # noqa: F401  (registers the envs)
     from sb3_mpqdpg.common.denormals import flush_denormals
     from sb3_mpqdpg.common.saving import save_policy_only
-    from sb3_mpqdpg.evaluation import run_episode
+    from sb3_mpqdpg.evaluation import run_episodes
     from sb3_mpqdpg.zoo import load_hyperparams
 
     done_file = folder / "done.json"
@@ -470,8 +470,7 @@ def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild:
 
         def _evaluate_into(self, name: str, policy, episode: int, env=eval_env) -> list:
             """``policy`` from every start; its mean total reward and RMS error appended to ``name``."""
-            records = [run_episode(policy, env, seed=s if isinstance(s, int) else 0,
-                                   options=None if isinstance(s, int) else s) for s in starts]  # fmt: skip
+            records = run_episodes(policy, env, [(s, None) if isinstance(s, int) else (0, s) for s in starts])
             new = not (folder / name).exists()
             with open(folder / name, "a", newline="") as f:
                 if new:
