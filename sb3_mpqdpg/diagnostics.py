@@ -38,7 +38,9 @@ import sb3_mpqdpg  # noqa: F401  (registers the env ids)
 from envs.trajectories import FIXED_STARTS, PAPER_FIXED_START
 from sb3_mpqdpg.evaluate import env_kwargs_of, load_model, parse_start, split_label
 from sb3_mpqdpg.evaluation import run_episode
-from sb3_mpqdpg.experiments.runner import find_snapshots, recorded_config, run_env_kwargs, write_text_atomic
+from sb3_mpqdpg.experiments.folders import find_snapshots, recorded_config
+from sb3_mpqdpg.experiments.training import run_env_kwargs
+from sb3_mpqdpg.experiments.checkpoints import write_text_atomic
 from sb3_mpqdpg.mpqdpg.mpqdpg import SATURATION_LEVEL
 
 

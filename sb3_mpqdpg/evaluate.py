@@ -67,7 +67,8 @@ def saved_env_kwargs(path: str | Path) -> dict[str, Any]:
         loaded = yaml.load(args.read_text(), Loader=yaml.UnsafeLoader) or {}  # rl_zoo3 writes an OrderedDict
         return dict(loaded.get("env_kwargs") or {})
     if (path.parent / "config.json").exists():  # an experiment run's folder (model.zip, best_model.zip)
-        from sb3_mpqdpg.experiments.runner import recorded_config, run_env_kwargs
+        from sb3_mpqdpg.experiments.folders import recorded_config
+        from sb3_mpqdpg.experiments.training import run_env_kwargs
 
         return run_env_kwargs(recorded_config(path.parent))
     return {}

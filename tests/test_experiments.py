@@ -16,7 +16,7 @@ import yaml
 
 from sb3_mpqdpg.experiments import load_spec, markdown_table, report, run_spec, table_rows
 from sb3_mpqdpg.experiments.report import PAPER_TABLE_I, best_eval_within, runs_table, seeds_table
-from sb3_mpqdpg.experiments.runner import episodes_written
+from sb3_mpqdpg.experiments.folders import episodes_written
 
 REPO = Path(__file__).resolve().parents[1]
 SMALL = "{policy_kwargs: {net_arch: [8, 8]}, learning_starts: 30}"
@@ -732,7 +732,7 @@ def test_trend_ratio_reads_flat_improving_and_worse_curves():
 
 
 def test_only_selects_runs_by_name(tmp_path):
-    from sb3_mpqdpg.experiments.runner import select_runs
+    from sb3_mpqdpg.experiments.scheduling import select_runs
 
     spec = load_spec(REPO / "experiments" / "publish.yml")
     assert len(select_runs(spec)) == len(spec.runs()) == 27
@@ -778,7 +778,7 @@ def test_snapshots_are_kept_every_k_episodes_and_retaken_after_a_resume(tmp_path
     from sb3_mpqdpg import diagnostics
     from sb3_mpqdpg.baselines import PaperDDPG
     from sb3_mpqdpg.evaluation import run_episode
-    from sb3_mpqdpg.experiments.runner import eval_starts
+    from sb3_mpqdpg.experiments.training import eval_starts
 
     path = write_spec(tmp_path, name="snap", episodes=4, seeds="[0]", extra_variant=False, checkpoint_every=2)
     path.write_text(path.read_text().replace("eval_episodes: 1\n", "eval_episodes: 1\nsnapshot_every: 2\n"))
@@ -875,7 +875,7 @@ def test_a_crash_while_a_checkpoint_is_written_loses_nothing(tmp_path, monkeypat
     """The process dies in its second checkpoint: after the model and the replay buffer of episode 4
     are written (but not the rest), or between the renames that swap the new checkpoint in. The next
     run resumes from a whole checkpoint and writes what an uninterrupted run writes."""
-    from sb3_mpqdpg.experiments import run_one, runner
+    from sb3_mpqdpg.experiments import checkpoints, run_one
 
     spec = load_spec(write_spec(tmp_path, name="crash", episodes=6, seeds="[0]", extra_variant=False, checkpoint_every=2))
     (cfg,) = spec.runs()
@@ -887,7 +887,7 @@ def test_a_crash_while_a_checkpoint_is_written_loses_nothing(tmp_path, monkeypat
 
     calls = {"n": 0}
     if crash_at == "random_state":
-        original = runner._save_random_state
+        original = checkpoints.save_random_state
 
         def crashing(model, ckpt):
             calls["n"] += 1
@@ -895,7 +895,7 @@ def test_a_crash_while_a_checkpoint_is_written_loses_nothing(tmp_path, monkeypat
                 raise Crash
             original(model, ckpt)
 
-        monkeypatch.setattr(runner, "_save_random_state", crashing)
+        monkeypatch.setattr(checkpoints, "save_random_state", crashing)
     else:
         original = os.replace
 
@@ -906,7 +906,7 @@ def test_a_crash_while_a_checkpoint_is_written_loses_nothing(tmp_path, monkeypat
                     raise Crash
             original(src, dst)
 
-        monkeypatch.setattr(runner.os, "replace", crashing)
+        monkeypatch.setattr(checkpoints.os, "replace", crashing)
     with pytest.raises(Crash):
         run_one(cfg, cut)
     monkeypatch.undo()
@@ -1024,7 +1024,7 @@ def test_a_rebuild_that_writes_other_rows_than_the_kept_ones_stops_and_says_wher
 
 
 def test_eval_seed_evaluates_on_the_controllers_starts_and_totals_stay_in_paper_units(tmp_path):
-    from sb3_mpqdpg.experiments.runner import eval_starts
+    from sb3_mpqdpg.experiments.training import eval_starts
 
     small = "{policy_kwargs: {net_arch: [8, 8]}, learning_starts: 60}"  # the first episode acts at random
     spec_file = tmp_path / "tracking.yml"

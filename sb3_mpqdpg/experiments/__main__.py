@@ -27,7 +27,7 @@ from pathlib import Path
 from sb3_mpqdpg.experiments.export import export_agent
 from sb3_mpqdpg.experiments.goal import goal_report
 from sb3_mpqdpg.experiments.report import report
-from sb3_mpqdpg.experiments.runner import RunsFailedError, run_spec
+from sb3_mpqdpg.experiments.scheduling import RunsFailedError, run_spec
 from sb3_mpqdpg.experiments.spec import load_spec
 
 

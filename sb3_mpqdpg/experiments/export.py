@@ -29,7 +29,8 @@ from typing import Any
 import yaml
 
 from sb3_mpqdpg.algorithms import algorithm_class
-from sb3_mpqdpg.experiments.runner import best_evaluated, run_env_kwargs
+from sb3_mpqdpg.experiments.folders import best_evaluated
+from sb3_mpqdpg.experiments.training import run_env_kwargs
 from sb3_mpqdpg.experiments.spec import RunConfig, Spec
 
 

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from sb3_mpqdpg.experiments.report import read_run_eval
-from sb3_mpqdpg.experiments.runner import LIVE_EVAL_FILE
+from sb3_mpqdpg.experiments.folders import LIVE_EVAL_FILE
 from sb3_mpqdpg.experiments.spec import REPO_ROOT, Spec
 
 CONTROLLERS_FOLDER = REPO_ROOT / "docs" / "results"

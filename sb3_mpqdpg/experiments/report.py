@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sb3_mpqdpg.experiments.runner import read_best_eval
+from sb3_mpqdpg.experiments.folders import read_best_eval
 from sb3_mpqdpg.experiments.spec import RunConfig, Spec
 
 #: Table I of the paper: (R_best, R_av, STD-DEV_R, IR_n) per trajectory and algorithm.
