@@ -23,7 +23,7 @@ import torch as th
 
 import sb3_mpqdpg  # noqa: F401
 from sb3_mpqdpg import MPQDPG
-from sb3_mpqdpg.controllers import LOSPID
+from envs.controllers import LOSPID
 from sb3_mpqdpg.evaluate import saved_env_kwargs
 from sb3_mpqdpg.evaluation import run_episode, run_episodes
 

@@ -86,7 +86,7 @@ class RemusCoefficients:
         return np.array([[m1, 0.0, 0.0], [0.0, m2, m3], [0.0, m4, m5]])
 
     @cached_property
-    def _scalar_constants(self) -> tuple[float, ...]:
+    def scalar_constants(self) -> tuple[float, ...]:
         """Constants of the scalar right-hand side, in the order :func:`_rhs` unpacks them."""
         minv = np.linalg.inv(self.mass_matrix)
         kv = -self.m + self.Yvd  # c1 = kv v + kr r
@@ -184,7 +184,7 @@ def state_derivative(
     ``tau`` is used as given (already saturated): call :func:`saturate` first to apply eq. (4).
     """
     d = _rhs(float(eta[2]), float(phi[0]), float(phi[1]), float(phi[2]), float(tau[0]), float(tau[1]),
-             coeffs._scalar_constants)  # fmt: skip
+             coeffs.scalar_constants)  # fmt: skip
     return np.array(d[:3]), np.array(d[3:])
 
 
@@ -213,10 +213,10 @@ def integrate(
     if not (isinstance(substeps, (int, np.integer)) and substeps >= 1):
         raise ValueError(f"substeps must be an integer >= 1, got {substeps!r}")
     x, y, psi, u, v, r = (float(s) for s in state)
-    return _integrate(x, y, psi, u, v, r, float(tau[0]), float(tau[1]), dt, coeffs._scalar_constants, method, substeps)
+    return integrate_unchecked(x, y, psi, u, v, r, float(tau[0]), float(tau[1]), dt, coeffs.scalar_constants, method, substeps)
 
 
-def _integrate(x, y, psi, u, v, r, thrust, rudder, dt, k, method, substeps, cos=math.cos, sin=math.sin):
+def integrate_unchecked(x, y, psi, u, v, r, thrust, rudder, dt, k, method, substeps, cos=math.cos, sin=math.sin):
     """:func:`integrate` without argument checks (the simulator's hot path; symbolic types too)."""
     h = dt / substeps
     if method == "euler":

@@ -14,7 +14,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from envs.remus import INTEGRATORS, MAX_RUDDER, MAX_THRUST, RemusCoefficients, _integrate, wrap_angle
+from envs.remus import INTEGRATORS, MAX_RUDDER, MAX_THRUST, RemusCoefficients, integrate_unchecked, wrap_angle
 from envs.trajectories import (
     PAPER_TASKS,
     RANDOM_FAMILIES,
@@ -202,7 +202,7 @@ class RemusTrackingEnv(gym.Env):
         )
         self._thrust_low, self._thrust_high, self._rudder_max = lo, hi, float(max_rudder)
         self._h = (float(self.H[0, 0]), float(self.H[0, 1]), float(self.H[1, 1]))
-        self._k_model = self.coefficients._scalar_constants
+        self._k_model = self.coefficients.scalar_constants
 
         task = self._resolve_task(trajectory, initial_state_ranges, position_bounds)
         self.trajectory_name = trajectory if isinstance(trajectory, str) else getattr(trajectory, "__name__", "custom")
@@ -455,7 +455,7 @@ class RemusTrackingEnv(gym.Env):
         paper_reward = -(tracking_cost + effort_cost)  # eq. (15)
         reward = paper_reward if self.reward_mode == "paper" else -math.log1p(self.cost_scale * (tracking_cost + effort_cost))
 
-        new = _integrate(x, y, psi, u, v, r, thrust, rudder, self.Ts, self._k_model, self.integrator, self.substeps)
+        new = integrate_unchecked(x, y, psi, u, v, r, thrust, rudder, self.Ts, self._k_model, self.integrator, self.substeps)
         self._k = k + 1
         xd, yd = self._ref_list[k + 1]
         dx, dy = new[0] - xd, new[1] - yd

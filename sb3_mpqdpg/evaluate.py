@@ -35,7 +35,7 @@ import sb3_mpqdpg  # noqa: F401  (registers the env ids)
 from envs.trajectories import PAPER_FIXED_START
 from sb3_mpqdpg.algorithms import ALGORITHM_NAMES, algorithm_class
 from sb3_mpqdpg.callbacks import episode_metrics
-from sb3_mpqdpg.controllers import CONTROLLERS, make_controller
+from envs.controllers import CONTROLLERS, make_controller
 from sb3_mpqdpg.evaluation import EpisodeRecord, plot_episodes, run_episodes
 
 

@@ -9,7 +9,7 @@ import pytest
 import sb3_mpqdpg  # noqa: F401
 from envs.trajectories import FIXED_STARTS, PAPER_FIXED_START
 from sb3_mpqdpg import MPQDPG
-from sb3_mpqdpg.controllers import LOSPID, NMPC, PIDNN, RBFNN
+from envs.controllers import LOSPID, NMPC, PIDNN, RBFNN
 from sb3_mpqdpg.evaluate import evaluate, parse_start
 from sb3_mpqdpg.evaluation import run_episode, run_episodes
 

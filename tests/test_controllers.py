@@ -10,9 +10,9 @@ import pytest
 import sb3_mpqdpg  # noqa: F401
 from envs import MAX_RUDDER, state_derivative
 from envs.trajectories import FIXED_STARTS
-from sb3_mpqdpg.controllers import CONTROLLERS, LOSPID, NMPC, PIDNN, RBFNN, make_controller, steady_turn_radius
-from sb3_mpqdpg.controllers.pidnn import PSO_BOUNDS, PIDNNChannel
-from sb3_mpqdpg.controllers.rbfnn import RBFNetwork
+from envs.controllers import CONTROLLERS, LOSPID, NMPC, PIDNN, RBFNN, make_controller, steady_turn_radius
+from envs.controllers.pidnn import PSO_BOUNDS, PIDNNChannel
+from envs.controllers.rbfnn import RBFNetwork
 from sb3_mpqdpg.evaluate import evaluate, main, parse_start, split_label
 from sb3_mpqdpg.evaluation import line_styles, run_episode
 
@@ -118,7 +118,7 @@ def test_rbfnn_first_step_adapts_from_zero_by_its_law(rt1):
 
 
 def test_pso_runs_seeded_and_leaves_logging_and_the_working_directory_alone(tmp_path, monkeypatch):
-    from sb3_mpqdpg.controllers import pidnn
+    from envs.controllers import pidnn
 
     monkeypatch.chdir(tmp_path)
     monkeypatch.setattr(pidnn, "_PSO_CACHE", {})  # so the PSO runs, whatever other tests cached

@@ -11,7 +11,7 @@ from gymnasium.utils.env_checker import check_env as gym_check_env
 import envs  # registers RemusTracking-Random-v0
 from envs import RANDOM_FAMILIES, RemusTrackingEnv, draw_reference
 from envs.trajectories import RANDOM_MIN_RADIUS, RANDOM_SPEED_RANGE, RandomReference
-from sb3_mpqdpg.controllers.base import steady_turn_radius
+from envs.controllers.base import steady_turn_radius
 
 DT = 0.05
 

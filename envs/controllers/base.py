@@ -103,7 +103,7 @@ class TrackingController:
         psi_d, speed, course_rate = guidance_many(np.asarray(state)[None], d[None], vd[None], ad[None], k_pos, v_corr_max)
         return float(psi_d[0]), float(speed[0]), float(course_rate[0])
 
-    # -- many envs at once (sb3_mpqdpg.evaluation.run_episodes) ---------------------------
+    # -- many envs at once (run side by side by an evaluation) -----------------------------
     def for_env(self, env: gym.Env) -> TrackingController:
         """This controller, with its gains and tuned weights, on another env (its own episode state)."""
         import copy

@@ -11,7 +11,7 @@ import gymnasium as gym
 import numpy as np
 
 from envs.remus import wrap_angle
-from sb3_mpqdpg.controllers.base import TrackingController
+from envs.controllers.base import TrackingController
 
 #: Appendix B: learning rates of the two groups of weights (input-hidden, hidden-output).
 LR_INPUT_HIDDEN = 0.005
@@ -70,7 +70,7 @@ class PIDNN(TrackingController):
     The initial hidden-output weights (K_p, K_i, K_d of both channels) are found by particle swarm
     optimisation (pyswarms' global-best PSO, 12 particles x 12 iterations, fixed seed) on the env's
     own task: total cost of 20-s episodes from four seeded starts. Pass ``weights`` to skip it.
-    Guidance gains as :class:`~sb3_mpqdpg.controllers.LOSPID`'s.
+    Guidance gains as :class:`~envs.controllers.LOSPID`'s.
     """
 
     name = "pidnn"

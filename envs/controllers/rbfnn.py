@@ -8,7 +8,7 @@ import gymnasium as gym
 import numpy as np
 
 from envs.remus import wrap_angle
-from sb3_mpqdpg.controllers.base import TrackingController
+from envs.controllers.base import TrackingController
 
 
 class RBFNetwork:
@@ -41,7 +41,7 @@ class RBFNN(TrackingController):
 
     The weights start at zero each episode and are integrated with the env's Ts. Gains (ours):
     ``lam=1.2``, ``k_s=4.0``, ``gamma=0.05``, ``k_u=3.0``, ``gamma_u=10.0``, ``sigma=0.1``; basis 5 x 5 x 3
-    (heading) and 5 x 5 (surge). Guidance as :class:`~sb3_mpqdpg.controllers.LOSPID`'s.
+    (heading) and 5 x 5 (surge). Guidance as :class:`~envs.controllers.LOSPID`'s.
     """
 
     name = "rbf-nn"

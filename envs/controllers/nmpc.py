@@ -10,16 +10,16 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 
-from envs.remus import _integrate
-from sb3_mpqdpg.controllers.base import TrackingController
-from sb3_mpqdpg.controllers.los_pid import LOSPID
+from envs.remus import integrate_unchecked
+from envs.controllers.base import TrackingController
+from envs.controllers.los_pid import LOSPID
 
 
 class NMPC(TrackingController):
     """Receding-horizon optimal control over ``horizon`` control periods.
 
     At every step it solves, by multiple shooting with the env's own integrator (same method and
-    substeps, as CasADi expressions through :func:`envs.remus._integrate`),
+    substeps, as CasADi expressions through :func:`envs.remus.integrate_unchecked`),
 
         min sum_{i=0}^{N-1} (e_i' e_i + tau_i' H tau_i) + w_N e_N' e_N
         s.t.  x_{i+1} = F(x_i, tau_i),  low <= tau_i <= high,
@@ -54,12 +54,12 @@ class NMPC(TrackingController):
         U = opti.variable(2, horizon)
         x0 = opti.parameter(6)
         ref = opti.parameter(2, horizon + 1)
-        k = e.coefficients._scalar_constants
+        k = e.coefficients.scalar_constants
         H = ca.DM(e.H)
         cost = 0
         opti.subject_to(X[:, 0] == x0)
         for i in range(horizon):
-            nxt = _integrate(*(X[j, i] for j in range(6)), U[0, i], U[1, i], e.Ts, k, e.integrator, e.substeps,
+            nxt = integrate_unchecked(*(X[j, i] for j in range(6)), U[0, i], U[1, i], e.Ts, k, e.integrator, e.substeps,
                              ca.cos, ca.sin)  # fmt: skip
             opti.subject_to(X[:, i + 1] == ca.vertcat(*nxt))
             err = X[0:2, i] - ref[:, i]
@@ -85,7 +85,7 @@ class NMPC(TrackingController):
     ) -> tuple[float, np.ndarray, np.ndarray]:
         """Simulate the horizon with inputs ``us`` (or the LOS-PID law if None): cost, states, inputs."""
         e, N = self.env, self.horizon
-        k = e.coefficients._scalar_constants
+        k = e.coefficients.scalar_constants
         xs = np.empty((6, N + 1))
         xs[:, 0] = state
         out = np.empty((2, N))
@@ -96,7 +96,7 @@ class NMPC(TrackingController):
             out[:, i] = u
             err = xs[:2, i] - ref[:, i]
             cost += float(err @ err + u @ e.H @ u)
-            xs[:, i + 1] = _integrate(*xs[:, i], u[0], u[1], e.Ts, k, e.integrator, e.substeps)
+            xs[:, i + 1] = integrate_unchecked(*xs[:, i], u[0], u[1], e.Ts, k, e.integrator, e.substeps)
         err = xs[:2, N] - ref[:, N]
         cost += self.terminal_weight * float(err @ err)
         if not np.all(np.isfinite(xs)):

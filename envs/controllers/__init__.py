@@ -9,11 +9,11 @@ from __future__ import annotations
 
 import gymnasium as gym
 
-from sb3_mpqdpg.controllers.base import TrackingController, steady_turn_radius
-from sb3_mpqdpg.controllers.los_pid import LOSPID
-from sb3_mpqdpg.controllers.nmpc import NMPC
-from sb3_mpqdpg.controllers.pidnn import PIDNN
-from sb3_mpqdpg.controllers.rbfnn import RBFNN
+from envs.controllers.base import TrackingController, steady_turn_radius
+from envs.controllers.los_pid import LOSPID
+from envs.controllers.nmpc import NMPC
+from envs.controllers.pidnn import PIDNN
+from envs.controllers.rbfnn import RBFNN
 
 CONTROLLERS: dict[str, type[TrackingController]] = {c.name: c for c in (LOSPID, PIDNN, RBFNN, NMPC)}
 

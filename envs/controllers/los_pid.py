@@ -7,7 +7,7 @@ import math
 import gymnasium as gym
 import numpy as np
 
-from sb3_mpqdpg.controllers.base import TrackingController, guidance_many, wrap_angles
+from envs.controllers.base import TrackingController, guidance_many, wrap_angles
 
 
 class LOSPID(TrackingController):
