@@ -49,28 +49,7 @@ benchmark: $(STAMP)
 # (a clone, or a run carried without its early snapshots: git keeps the readings, not the policies;
 # rm $(RESULTS)/*/*/*/seed_*/snapshots/saturation.md redoes every reading whose snapshots are here).
 results: $(STAMP)
-	for spec in publish:publish publish_1500:publish publish_2000:publish publish_2500:publish learns_better:learns_better; do \
-	  name=$${spec#*:}; spec=$${spec%%:*}; \
-	  $(PY) -m sb3_mpqdpg.experiments report experiments/$$spec.yml --out $(RESULTS)/$$name \
-	    --figures docs/figures/$$spec > docs/results/$${spec}_report.md || exit 1; \
-	done
-	{ echo "# Actor saturation over training, every run with policy snapshots (\`make results\`)"; echo; \
-	  for run in $(RESULTS)/*/*/*/seed_*; do \
-	    test -d $$run/snapshots || continue; \
-	    spec=$${run#$(RESULTS)/}; spec=$${spec%%/*}; \
-	    grep -q "\"spec_name\": \"$$spec\"" $$run/config.json || continue; \
-	    echo "## $${run#$(RESULTS)/}"; echo; \
-	    cache=$$run/snapshots/saturation.md; \
-	    if [ -n "$$(find $$run/snapshots -name '*.zip')" ] && { [ ! -f $$cache ] || \
-	       [ sb3_mpqdpg/diagnostics.py -nt $$cache ] || [ -n "$$(find $$run/snapshots -name '*.zip' -newer $$cache)" ]; }; then \
-	      $(PY) -m sb3_mpqdpg.diagnostics --snapshots $$run --update-cache > /dev/null || exit 1; \
-	    fi; \
-	    cat $$cache; echo; \
-	  done; } > docs/results/snapshots.md
-	$(PY) -m sb3_mpqdpg.experiments report experiments/tracking.yml --out $(RESULTS)/tracking \
-	  --figures docs/figures/tracking > docs/results/tracking_report.md
-	$(PY) -m sb3_mpqdpg.experiments goal experiments/tracking.yml --out $(RESULTS)/tracking \
-	  --figures docs/figures/tracking > docs/results/tracking_goal.md
+	$(PY) -m sb3_mpqdpg.experiments results --out $(RESULTS)
 
 clean:
 	rm -rf $(VENV) runs demo_output *.egg-info

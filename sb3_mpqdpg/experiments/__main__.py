@@ -1,4 +1,4 @@
-"""``python -m sb3_mpqdpg.experiments {run,report,goal,export} SPEC [--out DIR] [--address ADDR]``.
+"""``python -m sb3_mpqdpg.experiments {run,report,goal,export} SPEC [--out DIR] [--address ADDR]``, and ``results``.
 
     python -m sb3_mpqdpg.experiments run experiments/publish.yml            # on this machine, one run per core
     python -m sb3_mpqdpg.experiments run experiments/publish.yml --address auto   # on an existing Ray cluster
@@ -7,6 +7,7 @@
     python -m sb3_mpqdpg.experiments report experiments/publish.yml
     python -m sb3_mpqdpg.experiments goal experiments/tracking.yml --figures docs/figures/tracking   # against LOS-PID
     python -m sb3_mpqdpg.experiments export experiments/publish.yml --variant mpqdpg-n4 --trajectory RT1
+    python -m sb3_mpqdpg.experiments results   # make results: every spec's report and goal page in docs/results/
 
 ``export`` writes the best-evaluated model of a variant (over its seeds) to ``--to`` (default
 ``trained_agents``) in rl_zoo3's layout (see ``sb3_mpqdpg.experiments.export``).
@@ -26,9 +27,10 @@ from pathlib import Path
 
 from sb3_mpqdpg.experiments.export import export_agent
 from sb3_mpqdpg.experiments.goal import goal_report
+from sb3_mpqdpg.experiments.pages import write_results_pages
 from sb3_mpqdpg.experiments.report import report
 from sb3_mpqdpg.experiments.scheduling import RunsFailedError, run_spec
-from sb3_mpqdpg.experiments.spec import load_spec
+from sb3_mpqdpg.experiments.spec import REPO_ROOT, load_spec
 
 
 def default_out(spec_path: str | Path, name: str) -> Path:
@@ -47,8 +49,8 @@ def parse_duration(text: str) -> float:
 
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("command", choices=["run", "report", "goal", "export"])
-    parser.add_argument("spec")
+    parser.add_argument("command", choices=["run", "report", "goal", "export", "results"])
+    parser.add_argument("spec", nargs="?", help="the spec file (results: the folder of specs, default experiments/)")
     parser.add_argument("--out", default=None, help="results folder (default results/<name> beside the spec)")
     parser.add_argument("--address", default=None, help="address of an existing Ray cluster ('auto' to find it)")
     parser.add_argument("--num-cpus", type=int, default=None, help="runs at once on this machine (default: cores)")
@@ -77,6 +79,13 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--exp-id", type=int, default=1,
                         help="export: the zoo's experiment id (default 1: the env's published agent, which the demo replays)")  # fmt: skip
     args = parser.parse_args(argv)
+    if args.command == "results":  # every generated page of docs/results (make results)
+        specs = Path(args.spec) if args.spec else REPO_ROOT / "experiments"
+        for page in write_results_pages(specs, Path(args.out) if args.out else None):
+            print(f"wrote {page}")
+        return
+    if args.spec is None:
+        parser.error(f"{args.command} needs a spec file")
     if args.command == "export" and (args.variant is None or args.trajectory is None):
         parser.error("export needs --variant and --trajectory")
     try:
