@@ -5,8 +5,8 @@
 Evaluates, on ``reset(seed=0..19)`` of RemusTracking-RT1-v0, the published 400-300 MPQ-DPG agents: n = m = 4 of
 the paper's formulation (``trained_agents/mpqdpg/RemusTracking-RT1-v0_2``) and n = m = 2 of the tracking
 formulation, acting with its actors' weight average (``..._1``, on its tracking observation); and LOS-PID;
-each through :func:`sb3_mpqdpg.evaluation.run_episode` start after start and through
-:func:`sb3_mpqdpg.evaluation.run_episodes` (the 20 starts side by side, one ``predict`` per step).
+each through :func:`sb3_mpqdpg.rollout.run_episode` start after start and through
+:func:`sb3_mpqdpg.rollout.run_episodes` (the 20 starts side by side, one ``predict`` per step).
 Repeats alternate between the two paths; the median wall time is reported, with the largest relative
 difference between the two paths' per-start totals. Targets: >= 5x for a learned agent, >= 2x for LOS-PID.
 """
@@ -25,7 +25,7 @@ import sb3_mpqdpg  # noqa: F401
 from sb3_mpqdpg import MPQDPG
 from envs.controllers import LOSPID
 from sb3_mpqdpg.evaluate import saved_env_kwargs
-from sb3_mpqdpg.evaluation import run_episode, run_episodes
+from sb3_mpqdpg.rollout import run_episode, run_episodes
 
 STARTS = [(seed, None) for seed in range(20)]
 AGENTS = Path(__file__).resolve().parents[1] / "trained_agents" / "mpqdpg"

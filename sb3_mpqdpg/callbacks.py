@@ -21,7 +21,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.logger import Figure, TensorBoardOutputFormat
 
 from envs.trajectories import PAPER_FIXED_START
-from sb3_mpqdpg.evaluation import EpisodeRecord, run_episode
+from sb3_mpqdpg.rollout import EpisodeRecord, run_episode
 
 #: A value within this relative distance of its bound counts as saturated (float32 action bounds).
 SATURATION_RTOL = 1e-6

@@ -37,7 +37,7 @@ import sb3_mpqdpg  # noqa: F401  (registers the env ids)
 from envs.trajectories import FIXED_STARTS
 from sb3_mpqdpg import MPQDPG
 from sb3_mpqdpg.common.checkpoint import StepCheckpointCallback
-from sb3_mpqdpg.evaluation import plot_episodes, run_episode
+from sb3_mpqdpg.rollout import plot_episodes, run_episode
 
 DEFAULT_CONF = Path(__file__).resolve().parents[1] / "zoo_configs" / "mpqdpg_tracking.yml"
 

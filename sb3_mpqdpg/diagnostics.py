@@ -37,7 +37,7 @@ import torch as th
 import sb3_mpqdpg  # noqa: F401  (registers the env ids)
 from envs.trajectories import FIXED_STARTS, PAPER_FIXED_START
 from sb3_mpqdpg.evaluate import env_kwargs_of, load_model, parse_start, split_label
-from sb3_mpqdpg.evaluation import run_episode
+from sb3_mpqdpg.rollout import run_episode
 from sb3_mpqdpg.experiments.folders import find_snapshots, recorded_config
 from sb3_mpqdpg.experiments.training import run_env_kwargs
 from sb3_mpqdpg.experiments.checkpoints import write_text_atomic
@@ -72,13 +72,13 @@ def saturation_rows(outputs: np.ndarray, level: float = SATURATION_LEVEL) -> lis
     return rows
 
 
-def diagnose(spec: str, env_id: str, start: dict | None, samples: int, seed: int,
+def diagnose(entry: str, env_id: str, start: dict | None, samples: int, seed: int,
              env_kwargs: dict[str, Any] | None = None) -> dict[str, list[dict[str, Any]]]:  # fmt: skip
     """The saturation rows of one saved model (``[algo:]path.zip``) on its own episode and on uniform
     random observations, on the env options it was trained with (``env_kwargs``; by default those
     saved beside it, as ``evaluate`` reads them)."""
-    model = load_model(spec)
-    env = gym.make(env_id, **(env_kwargs_of(spec) if env_kwargs is None else env_kwargs))
+    model = load_model(entry)
+    env = gym.make(env_id, **(env_kwargs_of(entry) if env_kwargs is None else env_kwargs))
     record = run_episode(model, env, seed=seed, options=start)
     space = env.observation_space
     rng = np.random.default_rng(seed)
@@ -196,9 +196,9 @@ def main(argv: list[str] | None = None) -> dict[str, dict[str, list[dict[str, An
         else:
             start = parse_start(args.start)
         results = {}
-        for spec in args.models:
-            label, path = split_label(spec)
-            label = label or spec
+        for entry in args.models:
+            label, path = split_label(entry)
+            label = label or entry
             results[label] = diagnose(path, args.env, start, args.samples, args.seed)
             print(markdown(label, results[label]), end="\n\n")
     except ValueError as exc:

@@ -36,24 +36,24 @@ from envs.trajectories import PAPER_FIXED_START
 from sb3_mpqdpg.algorithms import ALGORITHM_NAMES, algorithm_class
 from sb3_mpqdpg.callbacks import episode_metrics
 from envs.controllers import CONTROLLERS, make_controller
-from sb3_mpqdpg.evaluation import EpisodeRecord, plot_episodes, run_episodes
+from sb3_mpqdpg.rollout import EpisodeRecord, plot_episodes, run_episodes
 
 
 #: the ``algo:`` prefixes of a saved model (no prefix: MPQDPG)
 ALGOS = ALGORITHM_NAMES
 
 
-def split_algo(spec: str) -> tuple[str, str]:
-    """``[algo:]path.zip`` to ``(algo, path)``; no known prefix: ``("mpqdpg", spec)``."""
-    algo, _, path = spec.partition(":")
-    return (algo, path) if algo in ALGOS and path else ("mpqdpg", spec)
+def split_algo(entry: str) -> tuple[str, str]:
+    """``[algo:]path.zip`` to ``(algo, path)``; no known prefix: ``("mpqdpg", entry)``."""
+    algo, _, path = entry.partition(":")
+    return (algo, path) if algo in ALGOS and path else ("mpqdpg", entry)
 
 
-def load_model(spec: str) -> Any:
+def load_model(entry: str) -> Any:
     """``[algo:]path.zip`` to a loaded SB3 model (MPQDPG by default)."""
-    algo, path = split_algo(spec)
+    algo, path = split_algo(entry)
     if not Path(path).exists() and not Path(path + ".zip").exists():
-        raise ValueError(f"no saved model at {path!r} (and {spec!r} is not a controller: {sorted(CONTROLLERS)})")
+        raise ValueError(f"no saved model at {path!r} (and {entry!r} is not a controller: {sorted(CONTROLLERS)})")
     return algorithm_class(algo).load(path, device="cpu")
 
 
@@ -74,40 +74,40 @@ def saved_env_kwargs(path: str | Path) -> dict[str, Any]:
     return {}
 
 
-def env_kwargs_of(spec: str) -> dict[str, Any]:
+def env_kwargs_of(entry: str) -> dict[str, Any]:
     """What ``gym.make`` needs besides the env id for a CONTROLLER: a saved model's own options, or none."""
-    unlabelled = split_label(spec)[1]
+    unlabelled = split_label(entry)[1]
     path = split_algo(unlabelled)[1]
     if unlabelled in CONTROLLERS or not (Path(path).exists() or Path(path + ".zip").exists()):
         return {}
     return saved_env_kwargs(path)
 
 
-def split_label(spec: str) -> tuple[str | None, str]:
-    """``LABEL=[algo:]path.zip`` to ``(LABEL, "[algo:]path.zip")``; ``(None, spec)`` without a label.
+def split_label(entry: str) -> tuple[str | None, str]:
+    """``LABEL=[algo:]path.zip`` to ``(LABEL, "[algo:]path.zip")``; ``(None, entry)`` without a label.
     The label may itself hold ``=`` (``"n=4=agent.zip"``): the split is at the first ``=`` after which
     a saved model exists, else at the first ``=``."""
-    positions = [i for i, char in enumerate(spec) if char == "="]
+    positions = [i for i, char in enumerate(entry) if char == "="]
     for i in positions:
-        path = split_algo(spec[i + 1 :])[1]
+        path = split_algo(entry[i + 1 :])[1]
         if Path(path).exists() or Path(path + ".zip").exists():
-            return spec[:i], spec[i + 1 :]
-    return (spec[: positions[0]], spec[positions[0] + 1 :]) if positions else (None, spec)
+            return entry[:i], entry[i + 1 :]
+    return (entry[: positions[0]], entry[positions[0] + 1 :]) if positions else (None, entry)
 
 
-def build(spec: str, env: gym.Env) -> tuple[str, Any]:
-    label, path = split_label(spec)
+def build(entry: str, env: gym.Env) -> tuple[str, Any]:
+    label, path = split_label(entry)
     if label is not None:  # LABEL=[algo:]path.zip names a saved model in the tables and figures
         return label, build(path, env)[1]
-    if spec in CONTROLLERS:
-        return spec, make_controller(spec, env)
-    if spec.endswith(".zip") or ":" in spec or Path(spec + ".zip").exists():
-        model = load_model(spec)
+    if entry in CONTROLLERS:
+        return entry, make_controller(entry, env)
+    if entry.endswith(".zip") or ":" in entry or Path(entry + ".zip").exists():
+        model = load_model(entry)
         if model.observation_space.shape != env.observation_space.shape:
-            raise ValueError(f"{spec}: the model takes observations of shape {model.observation_space.shape}, the env "
+            raise ValueError(f"{entry}: the model takes observations of shape {model.observation_space.shape}, the env "
                              f"gives {env.observation_space.shape}: save its env options beside it (args.yml)")  # fmt: skip
-        return Path(spec.split(":")[-1]).stem, model
-    raise ValueError(f"unknown controller {spec!r}: use one of {sorted(CONTROLLERS)} or a saved model path.zip")
+        return Path(entry.split(":")[-1]).stem, model
+    raise ValueError(f"unknown controller {entry!r}: use one of {sorted(CONTROLLERS)} or a saved model path.zip")
 
 
 def parse_start(text: str | None) -> dict | None:
@@ -124,16 +124,16 @@ def parse_start(text: str | None) -> dict | None:
     return {"eta": values[:3], "phi": values[3:]}
 
 
-def evaluate(specs: list[str], env_id: str, episodes: int, seed: int, start: dict | None = None,
+def evaluate(entries: list[str], env_id: str, episodes: int, seed: int, start: dict | None = None,
              ts: float | None = None, out: str | Path | None = "eval_output", plot: bool = True) -> dict[str, list[EpisodeRecord]]:  # fmt: skip
     """Run every controller for ``episodes`` episodes on the same starts; print, save and plot."""
     if episodes < 1:
         raise ValueError(f"episodes must be >= 1, got {episodes}")
     env_kwargs = {} if ts is None else {"Ts": ts, "episode_steps": round(100.0 / ts)}
     results: dict[str, list[EpisodeRecord]] = {}
-    for spec in specs:
-        env = gym.make(env_id, **{**env_kwargs_of(spec), **env_kwargs})
-        name, controller = build(spec, env)
+    for entry in entries:
+        env = gym.make(env_id, **{**env_kwargs_of(entry), **env_kwargs})
+        name, controller = build(entry, env)
         if name in results:
             raise ValueError(f"two controllers are named {name!r}: give one a label, LABEL=path.zip")
         results[name] = run_episodes(controller, env, [(seed + i, start) for i in range(episodes)])

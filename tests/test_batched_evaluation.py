@@ -11,7 +11,7 @@ from envs.trajectories import FIXED_STARTS, PAPER_FIXED_START
 from sb3_mpqdpg import MPQDPG
 from envs.controllers import LOSPID, NMPC, PIDNN, RBFNN
 from sb3_mpqdpg.evaluate import evaluate, parse_start
-from sb3_mpqdpg.evaluation import run_episode, run_episodes
+from sb3_mpqdpg.rollout import run_episode, run_episodes
 
 #: a start past the envelope (15 m/s, 10 rad/s) that drag cannot bring back within a step: the episode ends at
 #: its first step, inside the batch

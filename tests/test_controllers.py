@@ -14,7 +14,7 @@ from envs.controllers import CONTROLLERS, LOSPID, NMPC, PIDNN, RBFNN, make_contr
 from envs.controllers.pidnn import PSO_BOUNDS, PIDNNChannel
 from envs.controllers.rbfnn import RBFNetwork
 from sb3_mpqdpg.evaluate import evaluate, main, parse_start, split_label
-from sb3_mpqdpg.evaluation import line_styles, run_episode
+from sb3_mpqdpg.rollout import line_styles, run_episode
 
 from envs.trajectories import PAPER_FIXED_START as PAPER_START
 

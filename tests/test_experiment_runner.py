@@ -272,7 +272,7 @@ def test_snapshots_are_kept_every_k_episodes_and_retaken_after_a_resume(tmp_path
 
     from sb3_mpqdpg import diagnostics
     from sb3_mpqdpg.baselines import PaperDDPG
-    from sb3_mpqdpg.evaluation import run_episode
+    from sb3_mpqdpg.rollout import run_episode
     from sb3_mpqdpg.experiments.training import eval_starts
 
     path = write_spec(tmp_path, name="snap", episodes=4, seeds="[0]", extra_variant=False, checkpoint_every=2)
@@ -534,7 +534,7 @@ def test_a_generalist_trains_on_random_references_and_is_evaluated_on_rt1_and_rt
     import gymnasium as gym
 
     from sb3_mpqdpg import MPQDPG
-    from sb3_mpqdpg.evaluation import run_episode
+    from sb3_mpqdpg.rollout import run_episode
 
     spec_file = tmp_path / "general.yml"
     spec_file.write_text(

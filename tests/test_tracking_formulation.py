@@ -8,7 +8,7 @@ from gymnasium.utils.env_checker import check_env as gym_check_env
 
 from envs import RemusTrackingEnv, rt1, rt2
 from envs.trajectories import PAPER_TASKS
-from sb3_mpqdpg.evaluation import run_episode
+from sb3_mpqdpg.rollout import run_episode
 
 TRACKING = {"observation": "tracking", "reward": "log"}
 

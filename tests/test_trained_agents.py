@@ -9,7 +9,7 @@ import yaml
 import sb3_mpqdpg  # noqa: F401  (registers the envs)
 from envs.trajectories import FIXED_STARTS
 from sb3_mpqdpg.evaluate import load_model, saved_env_kwargs
-from sb3_mpqdpg.evaluation import run_episode
+from sb3_mpqdpg.rollout import run_episode
 from sb3_mpqdpg.experiments.export import find_agents
 
 AGENTS = Path(__file__).resolve().parents[1] / "trained_agents"

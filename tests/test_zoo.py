@@ -58,7 +58,7 @@ def test_zoo_train_writes_the_model_and_the_callbacks_tags(zoo_run):
 
 
 def test_zoo_enjoy_replays_the_model_deterministically(zoo_run, capsys):
-    from sb3_mpqdpg.evaluation import run_episode
+    from sb3_mpqdpg.rollout import run_episode
 
     main(["enjoy", "--algo", "mpqdpg", "--env", "RemusTracking-RT1-v0", "-f", str(zoo_run / "logs"), "--exp-id", "1",
           "-n", "50", "--no-render", "--deterministic", "--num-threads", "1", "--seed", "3",

@@ -127,7 +127,7 @@ def _replay(cfg: RunConfig, path: Path) -> dict[str, float]:
     import gymnasium as gym
 
     from envs.trajectories import FIXED_STARTS
-    from sb3_mpqdpg.evaluation import run_episode
+    from sb3_mpqdpg.rollout import run_episode
 
     agent = algorithm_class(cfg.algo).load(path, device="cpu")
     record = run_episode(agent, gym.make(cfg.env_id, **run_env_kwargs(cfg)), seed=0, options=FIXED_STARTS[cfg.trajectory])

@@ -123,7 +123,7 @@ def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild:
     import sb3_mpqdpg  # noqa: F401  (registers the envs)
     from sb3_mpqdpg.common.denormals import flush_denormals
     from sb3_mpqdpg.common.saving import save_policy_only
-    from sb3_mpqdpg.evaluation import run_episodes
+    from sb3_mpqdpg.rollout import run_episodes
     from sb3_mpqdpg.zoo import load_hyperparams
 
     done_file = folder / "done.json"
