@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from sb3_mpqdpg.experiments import load_spec, markdown_table, report, run_spec, table_rows
-from sb3_mpqdpg.experiments.report import PAPER_TABLE_I, runs_table, seeds_table
+from sb3_mpqdpg.experiments.tables import PAPER_TABLE_I, runs_table, seeds_table
 
 from experiment_helpers import write_spec, write_training_totals
 
@@ -101,7 +101,7 @@ def test_a_row_cut_to_its_shortest_seed_reads_every_seed_to_there(tmp_path):
 
 
 def test_came_down_reads_the_trailing_moving_median_of_the_cost():
-    from sb3_mpqdpg.experiments.report import came_down_at
+    from sb3_mpqdpg.experiments.tables import came_down_at
 
     # costs 500, 50, 500, 50, 50, 50; trailing medians over 3: 500, 275, 500, 50, 50, 50
     assert came_down_at(np.array([-500, -50, -500, -50, -50, -50]), window=3, cost=100) == 4
@@ -111,7 +111,7 @@ def test_came_down_reads_the_trailing_moving_median_of_the_cost():
 
 
 def test_progress_table_holds_the_median_cost_per_block_of_episodes(tmp_path):
-    from sb3_mpqdpg.experiments.report import progress_table
+    from sb3_mpqdpg.experiments.tables import progress_table
 
     spec = load_spec(write_spec(tmp_path, name="blocks", episodes=6, extra_variant=False))
     out = tmp_path / "out"
@@ -211,7 +211,7 @@ def test_a_seed_still_running_does_not_shorten_the_finished_seeds_row(tmp_path):
 
 
 def test_trend_ratio_reads_flat_improving_and_worse_curves():
-    from sb3_mpqdpg.experiments.report import trend_ratio, trend_word
+    from sb3_mpqdpg.experiments.tables import trend_ratio, trend_word
 
     # 100 episodes (each value 10 times): fifths of 20; cost medians of episodes 61-80 and 81-100
     improving = -np.repeat([100, 90, 80, 70, 60, 50, 40, 40, 20, 20.0], 10)

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from sb3_mpqdpg.experiments import load_spec, report, run_spec, table_rows
-from sb3_mpqdpg.experiments.report import runs_table
+from sb3_mpqdpg.experiments.tables import runs_table
 from sb3_mpqdpg.experiments.folders import episodes_written
 
 from experiment_helpers import REPO, SMALL, _clone_without_models, read_rows, write_spec

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from sb3_mpqdpg.experiments import load_spec, markdown_table, report, run_spec, table_rows
-from sb3_mpqdpg.experiments.report import best_eval_within, runs_table, seeds_table
+from sb3_mpqdpg.experiments.tables import best_eval_within, runs_table, seeds_table
 
 from experiment_helpers import REPO, read_rows, write_spec, write_training_totals
 

@@ -1,12 +1,14 @@
 """Reproducing the paper's comparisons: specs, the runner, the report (Table I, Figs. 5-8), agent export.
 
 One file a job: ``spec`` (what to run), ``folders`` (a run's folder and its readers), ``checkpoints``,
-``training`` (one run), ``scheduling`` (a spec's runs on Ray or one after another), ``report`` (tables and
-figures), ``goal`` (the tracking goal), ``export`` (published agents); ``python -m sb3_mpqdpg.experiments``.
+``training`` (one run), ``scheduling`` (a spec's runs on Ray or one after another), ``tables`` and ``figures``
+(Table I and the paper's figures), ``report`` (both, for one spec), ``goal`` (the tracking goal), ``pages`` (the
+generated results pages), ``export`` (published agents); ``python -m sb3_mpqdpg.experiments``.
 """
 
 from sb3_mpqdpg.experiments.export import agent_folder, best_run, export_agent
-from sb3_mpqdpg.experiments.report import PAPER_TABLE_I, markdown_table, report, table_rows
+from sb3_mpqdpg.experiments.report import report
+from sb3_mpqdpg.experiments.tables import PAPER_TABLE_I, markdown_table, table_rows
 from sb3_mpqdpg.experiments.training import RebuildMismatchError, run_one
 from sb3_mpqdpg.experiments.folders import RunLockedError
 from sb3_mpqdpg.experiments.scheduling import RunsFailedError, run_spec

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sb3_mpqdpg.experiments.report import read_run_eval
+from sb3_mpqdpg.experiments.tables import read_run_eval
 from sb3_mpqdpg.experiments.folders import LIVE_EVAL_FILE
 from sb3_mpqdpg.experiments.spec import REPO_ROOT, Spec
 
