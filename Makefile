@@ -38,16 +38,9 @@ benchmark: $(STAMP)
 	$(PY) benchmarks/env_step.py
 	$(PY) benchmarks/train_throughput.py
 
-# Rebuild docs/results/{publish,publish_1500,publish_2000,publish_2500,learns_better}_report.md, their figures, the saturation of every
-# run's policy snapshots (docs/results/snapshots.md) and the tracking study's report and goal table (docs/results/tracking_{report,goal}.md)
-# from the runs under $(RESULTS), as they stand
-# (a run folder copied in from another spec, whose config.json names that spec, is read there only;
-# SPEC:NAME pairs: publish_1500.yml, publish_2000.yml and publish_2500.yml have publish.yml's name and runs, reported to
-# 1500 / 2000 / 2500 episodes).
-# A run's reading is kept in its snapshots/saturation.md; a snapshot newer than it (or all, where
-# sb3_mpqdpg/diagnostics.py is newer) is read again, and the rows of snapshots no longer here are kept
-# (a clone, or a run carried without its early snapshots: git keeps the readings, not the policies;
-# rm $(RESULTS)/*/*/*/seed_*/snapshots/saturation.md redoes every reading whose snapshots are here).
+# Rebuild the generated results pages from the runs under $(RESULTS), as they stand: every spec's report (and
+# its report_episodes cuts), the tracking goal table, the saturation of every run's policy snapshots
+# (sb3_mpqdpg/experiments/pages.py; docs/experiments.md, "Reports").
 results: $(STAMP)
 	$(PY) -m sb3_mpqdpg.experiments results --out $(RESULTS)
 

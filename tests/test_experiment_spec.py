@@ -1,7 +1,5 @@
 """Experiment specs: their keys, their checks, and the published specs."""
 
-import dataclasses
-
 import numpy as np
 import pytest
 
@@ -104,27 +102,33 @@ def test_extra_seeds_add_a_seed_to_one_row_and_the_row_holds_it(tmp_path):
             load_spec(tmp_path / "bad.yml")
 
 
+def test_published_specs_load_and_publish_gives_each_row_its_budget():
+    publish = load_spec(REPO / "experiments" / "publish.yml")
+    budgets = {c.name: c.episodes for c in publish.runs()}
+    assert len(budgets) == 29 and {"RT2/ddpg/seed_3", "RT2/mpqdpg-n2/seed_3"} <= set(budgets)
+    longer = {name: e for name, e in budgets.items() if e != 1500}
+    assert longer == {**{f"RT1/mpqdpg-n4/seed_{k}": 2000 for k in (0, 1, 2)},
+                      **{f"RT2/mpqdpg-n2/seed_{k}": 2000 for k in (0, 1, 2, 3)},
+                      **{f"RT2/mpqdpg-n4/seed_{k}": 2500 for k in (0, 1, 2)}}  # fmt: skip
+    # read to 1500 (Table I): every row at the paper's budget; to 1000: the first reports' length
+    assert {c.episodes for c in publish.upto(1500).runs()} == {1500}
+    assert {c.episodes for c in publish.upto(1000).runs()} == {1000} and publish.report_episodes == [1000, 1500]
+    assert [c.name for c in publish.upto(1000).runs()] == [c.name for c in publish.runs()]
+    with pytest.raises(ValueError, match="episodes must be an integer"):
+        publish.upto(0)
+
+
+def test_a_per_trajectory_budget_names_known_trajectories(tmp_path):
+    good = "name: x\nepisodes: 4\nseeds: [0]\ntrajectories: [RT1, RT2]\nvariants:\n  a: {algo: td3, conf: zoo_configs/td3.yml, episodes: BUDGET}\n"
+    (tmp_path / "x.yml").write_text(good.replace("BUDGET", "{RT2: 9}"))
+    assert [c.episodes for c in load_spec(tmp_path / "x.yml").runs()] == [4, 9]
+    for bad in ("{RT3: 9}", "{RT2: 0}", "{}"):
+        (tmp_path / "x.yml").write_text(good.replace("BUDGET", bad))
+        with pytest.raises(ValueError, match="mapping of trajectories"):
+            load_spec(tmp_path / "x.yml")
+
+
 def test_published_specs_load():
-    publish, carried = load_spec(REPO / "experiments" / "publish.yml"), load_spec(REPO / "experiments" / "publish_1500.yml")
-    assert carried.name == publish.name and carried.variants == publish.variants and carried.episodes == 1500
-    added = {c.name for c in carried.runs()} - {c.name for c in publish.runs()}
-    assert added == {"RT2/ddpg/seed_3", "RT2/mpqdpg-n2/seed_3"}  # in place of the two that cannot go on
-    # publish_2000.yml restates three variants: each of its runs must be publish_1500.yml's run, only longer
-    longer = {c.name: c for c in load_spec(REPO / "experiments" / "publish_2000.yml").runs()}
-    before = {c.name: c for c in carried.runs()}
-    assert {n for n, c in longer.items() if c.episodes == 2000} == {
-        f"{rt}/{v}/seed_{k}" for rt, v, seeds in [("RT1", "mpqdpg-n4", [0, 1, 2]), ("RT2", "mpqdpg-n4", [0, 1, 2]),
-                                                  ("RT2", "mpqdpg-n2", [0, 1, 2, 3])] for k in seeds}  # fmt: skip
-    for name, cfg in longer.items():
-        assert dataclasses.replace(cfg, episodes=before[name].episodes) == before[name], name
-    # publish_2500.yml: RT2 only, n = 4 to 2500, DDPG and n = 2 at publish_2000.yml's lengths
-    longest = {c.name: c for c in load_spec(REPO / "experiments" / "publish_2500.yml").runs()}
-    assert {n for n, c in longest.items() if c.episodes == 2500} == {f"RT2/mpqdpg-n4/seed_{k}" for k in (0, 1, 2)}
-    for name, cfg in longest.items():
-        assert name.startswith("RT2/")
-        expected = longer[name] if cfg.episodes != 2500 else dataclasses.replace(longer[name], episodes=2500)
-        assert cfg == expected, name
-    assert {n for n in longer if n.startswith("RT2/")} == set(longest)
     for name in ("paper.yml", "publish.yml", "pilot.yml", "learns_better.yml", "tracking.yml"):
         spec = load_spec(REPO / "experiments" / name)
         assert spec.runs()
@@ -136,7 +140,7 @@ def test_only_selects_runs_by_name(tmp_path):
     from sb3_mpqdpg.experiments.scheduling import select_runs
 
     spec = load_spec(REPO / "experiments" / "publish.yml")
-    assert len(select_runs(spec)) == len(spec.runs()) == 27
+    assert len(select_runs(spec)) == len(spec.runs()) == 29
     picked = select_runs(spec, ["RT2/mpqdpg-n?/seed_0"])
     assert [r.name for r in picked] == [f"RT2/mpqdpg-n{n}/seed_0" for n in (2, 4, 3, 5, 6)]  # the spec's order
     assert [r.name for r in select_runs(spec, ["RT1/mpqdpg-n2-random/*", "RT2/ddpg/seed_2"])] == [  # the patterns' order
@@ -149,6 +153,7 @@ def test_only_selects_runs_by_name(tmp_path):
         "RT2/ddpg/seed_2",
         "RT2/ddpg/seed_0",
         "RT2/ddpg/seed_1",
+        "RT2/ddpg/seed_3",
     ]
     with pytest.raises(ValueError, match="matches none"):
         select_runs(spec, ["RT3/*"])

@@ -47,6 +47,17 @@ def parse_duration(text: str) -> float:
     return 3600 * hours + 60 * minutes + seconds
 
 
+def parse_window(text: str) -> tuple[int, int]:
+    """``"100-150"`` to ``(100, 150)`` (goal's --window)."""
+    try:
+        first, last = (int(x) for x in text.split("-"))
+    except ValueError:
+        first, last = -1, -1
+    if not 0 <= first <= last:
+        raise ValueError(f"--window must be FIRST-LAST episodes with 0 <= FIRST <= LAST, got {text!r}")
+    return first, last
+
+
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("command", choices=["run", "report", "goal", "export", "results"])
@@ -73,6 +84,8 @@ def main(argv: list[str] | None = None) -> None:
         metavar="FIRST-LAST",
         help="goal: the episodes whose evaluations' median is held against LOS-PID (default 100-150)",
     )
+    parser.add_argument("--episodes", type=int, default=None, metavar="E",
+                        help="report: read every row to at most E episodes (the spec at a shorter budget)")  # fmt: skip
     parser.add_argument("--variant", default=None, help="export: the variant whose best agent to write")
     parser.add_argument("--trajectory", default=None, help="export: RT1 or RT2")
     parser.add_argument("--to", default="trained_agents", help="export: the agents folder (default trained_agents)")
@@ -112,16 +125,17 @@ def main(argv: list[str] | None = None) -> None:
         print(f"wrote {path} ({path.stat().st_size / 1e6:.1f} MB); source: {path.parent / 'source.yml'}")
     elif args.command == "goal":
         try:
-            first, last = (int(x) for x in args.window.split("-"))
-            if not 0 <= first <= last:
-                raise ValueError
-        except ValueError:
-            parser.error(f"--window must be FIRST-LAST episodes with 0 <= FIRST <= LAST, got {args.window!r}")
-        try:
-            print(goal_report(spec, out, Path(args.figures) if args.figures else out / "figures", (first, last)), end="")
+            print(
+                goal_report(spec, out, Path(args.figures) if args.figures else out / "figures", parse_window(args.window)),
+                end="",
+            )
         except ValueError as exc:
             parser.error(str(exc))
     else:
+        try:
+            spec = spec if args.episodes is None else spec.upto(args.episodes)
+        except ValueError as exc:
+            parser.error(f"--{exc}")
         print(report(spec, out, Path(args.figures) if args.figures else None))
 
 

@@ -1,9 +1,10 @@
 """The generated results pages (``make results``): every spec's report, the tracking goal, the actors' saturation.
 
 For each spec in ``experiments/*.yml`` with at least one run's folder under ``RESULTS/<spec name>``: its report to
-``docs/results/<spec file>_report.md`` with its figures in ``docs/figures/<spec file>/`` (a spec that extends
-another reads the same run folders to its own episodes); for a spec evaluated on the classical controllers' 20
-starts (``eval_seed: 0``, ``eval_episodes: 20``), the goal table to ``docs/results/<spec file>_goal.md``; and
+``docs/results/<spec file>_report.md`` with its figures in ``docs/figures/<spec file>/``, and for each of its
+``report_episodes`` E the same read to E episodes a row (``<spec file>_<E>_report.md``, ``<spec file>_<E>/``);
+for a spec evaluated on the classical controllers' 20 starts (``eval_seed: 0``, ``eval_episodes: 20``), the goal
+table to ``docs/results/<spec file>_goal.md``; and
 ``docs/results/snapshots.md``: every run with policy snapshots, the saturation of its actors over training
 (each run's ``snapshots/saturation.md``, brought up to date where the snapshots are here).
 """
@@ -35,6 +36,10 @@ def write_results_pages(
         page = docs / "results" / f"{spec_file.stem}_report.md"
         page.write_text(report(spec, out, docs / "figures" / spec_file.stem))
         written.append(page)
+        for episodes in spec.report_episodes:  # the spec read to a shorter budget (report --episodes)
+            page = docs / "results" / f"{spec_file.stem}_{episodes}_report.md"
+            page.write_text(report(spec.upto(episodes), out, docs / "figures" / f"{spec_file.stem}_{episodes}"))
+            written.append(page)
         if spec.eval_seed == 0 and spec.eval_episodes == 20:
             page = docs / "results" / f"{spec_file.stem}_goal.md"
             page.write_text(goal_report(spec, out, docs / "figures" / spec_file.stem))

@@ -28,7 +28,8 @@ evaluations on trajectories it has not seen).
 
 A variant may also set ``seeds``, ``trajectories``, ``episodes`` (a variant whose curve needs longer
 to flatten; the report's windows are per row, so its R_av is over the last two-thirds of its own
-episodes), ``env_kwargs`` (merged over the spec's) and ``reward_scale``: the rewards the algorithm
+episodes; a mapping such as ``{RT1: 1500, RT2: 2000}`` gives each trajectory's row its own),
+``env_kwargs`` (merged over the spec's) and ``reward_scale``: the rewards the algorithm
 learns from are multiplied by it, while every reported total reward stays in the paper's units (the
 scaling wraps the env outside SB3's ``Monitor``).
 
@@ -36,7 +37,7 @@ A spec may instead name another with ``extends: publish.yml`` (a path from its o
 only what differs: its keys replace the other's, whole (``variants`` included). With the same
 ``name`` (inherited unless given) it runs into the same folders, so ``extends`` plus a larger
 ``episodes`` carries every run of a finished spec further while the first spec's report still reads
-its own episodes (``experiments/publish_1500.yml``: ``publish.yml`` to the paper's 1500 episodes).
+its own episodes. ``Spec.upto(E)`` (``report --episodes E``) reads every row to at most E episodes instead.
 
 ``extra_seeds`` adds seeds to single rows, each named ``<trajectory>/<variant>``::
 
@@ -52,7 +53,7 @@ repository root, then from the spec's folder); ``hyperparams`` holds only what m
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -117,6 +118,7 @@ class Spec:
     eval_seed: int | None = None
     env_kwargs: dict[str, Any] = field(default_factory=dict)
     extra_seeds: dict[str, list[int]] = field(default_factory=dict)  # "<trajectory>/<variant>": seeds added to that row
+    report_episodes: list[int] = field(default_factory=list)  # budgets make results also reports the spec at
     path: Path | None = None
 
     def rows(self) -> dict[str, list[int]]:
@@ -131,11 +133,30 @@ class Spec:
             v = self.variants[variant]
             for seed in [*seeds, *self.extra_seeds.get(row, [])]:
                 out.append(RunConfig(self.name, variant, v["algo"], self._conf(v["conf"]), dict(v.get("hyperparams", {})),
-                                     trajectory, int(seed), int(v.get("episodes", self.episodes)), self.checkpoint_every, self.eval_every,
+                                     trajectory, int(seed), self.row_episodes(variant, trajectory), self.checkpoint_every, self.eval_every,
                                      self.eval_episodes, {**self.env_kwargs, **v.get("env_kwargs", {})},
                                      float(v.get("reward_scale", 1.0)), self.snapshot_every, self.eval_seed,
                                      tuple(v.get("eval_trajectories", ()))))  # fmt: skip
         return out
+
+    def row_episodes(self, variant: str, trajectory: str) -> int:
+        """The episodes of a row: its variant's ``episodes`` (a number, or one per trajectory), else the spec's."""
+        episodes = self.variants[variant].get("episodes", self.episodes)
+        return int(episodes.get(trajectory, self.episodes) if isinstance(episodes, dict) else episodes)
+
+    def upto(self, episodes: int) -> Spec:
+        """This spec read to at most ``episodes`` a row (``report --episodes``): every row's budget capped,
+        so the report reads each run to there, as a spec of that length would."""
+        if not _is_count(episodes, 1):
+            raise ValueError(f"episodes must be an integer >= 1, got {episodes!r}")
+
+        def cap(value):
+            return {t: min(e, episodes) for t, e in value.items()} if isinstance(value, dict) else min(value, episodes)
+
+        variants = {
+            name: {**v, **({"episodes": cap(v["episodes"])} if "episodes" in v else {})} for name, v in self.variants.items()
+        }
+        return replace(self, episodes=min(self.episodes, episodes), variants=variants)
 
     def _conf(self, conf: str) -> str:
         for base in (REPO_ROOT, self.path.parent if self.path else REPO_ROOT):
@@ -184,6 +205,7 @@ def load_spec(path: str | Path) -> Spec:  # noqa: C901 (one check per key, each 
         "snapshot_every",
         "extra_seeds",
         "eval_seed",
+        "report_episodes",
     }
     unknown = set(raw) - required - optional
     if unknown:
@@ -192,6 +214,8 @@ def load_spec(path: str | Path) -> Spec:  # noqa: C901 (one check per key, each 
     for key in ("episodes", "checkpoint_every", "eval_every", "eval_episodes"):
         if not _is_count(getattr(spec, key), 1):
             raise ValueError(f"spec {path}: {key} must be an integer >= 1")
+    if not (isinstance(spec.report_episodes, list) and all(_is_count(e, 1) for e in spec.report_episodes)):
+        raise ValueError(f"spec {path}: report_episodes must be a list of integers >= 1, got {spec.report_episodes!r}")
     if spec.eval_seed is not None and not _is_count(spec.eval_seed, 0):
         raise ValueError(f"spec {path}: eval_seed must be an integer >= 0 or null, got {spec.eval_seed!r}")
     if not _is_count(spec.snapshot_every, 0):
@@ -214,8 +238,10 @@ def load_spec(path: str | Path) -> Spec:  # noqa: C901 (one check per key, each 
                 raise ValueError(f"spec {path}: variant {name!r}: {key} must be a list of {TRAJECTORIES}, got {names!r}")
         spec._conf(v["conf"])
         episodes = v.get("episodes", spec.episodes)
-        if not _is_count(episodes, 1):
-            raise ValueError(f"spec {path}: variant {name!r}: episodes must be an integer >= 1, got {episodes!r}")
+        budgets = episodes.items() if isinstance(episodes, dict) else [(None, episodes)]
+        if not budgets or any((t is not None and t not in TRAJECTORIES) or not _is_count(e, 1) for t, e in budgets):
+            raise ValueError(f"spec {path}: variant {name!r}: episodes must be an integer >= 1 or a mapping of "
+                             f"trajectories to such integers, got {episodes!r}")  # fmt: skip
         scale = v.get("reward_scale", 1.0)
         if not (isinstance(scale, (int, float)) and scale > 0):
             raise ValueError(f"spec {path}: variant {name!r}: reward_scale must be a positive number, got {scale!r}")

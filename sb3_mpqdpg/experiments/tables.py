@@ -80,7 +80,7 @@ def read_eval(folder: Path, name: str = "eval.csv") -> tuple[np.ndarray, np.ndar
 
 def read_run_eval(cfg: RunConfig, out: Path, upto: int | None = None, name: str = "eval.csv") -> tuple[np.ndarray, np.ndarray]:
     """:func:`read_eval` of a run (its ``name``: ``eval.csv``, or ``eval_live.csv``), cut to its spec's episodes
-    (``cfg.episodes``): a run carried further by a longer spec (``publish_1500.yml``) is read to the shorter
+    (``cfg.episodes``): a run carried further by a longer spec is read to the shorter
     spec's end in that spec's report; ``upto`` cuts it shorter (a row's episodes, where the row is cut to its
     shortest seed)."""
     episodes, rewards = read_eval(cfg.folder(out), name)
