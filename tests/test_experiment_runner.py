@@ -563,3 +563,67 @@ def test_a_generalist_trains_on_random_references_and_is_evaluated_on_rt1_and_rt
     spec_file.write_text(bad)
     with pytest.raises(ValueError, match="eval_trajectories"):
         load_spec(spec_file)
+
+
+def test_bad_cluster_input_is_named_within_seconds_never_a_hang(tmp_path):
+    import socket
+
+    import ray
+
+    spec = load_spec(write_spec(tmp_path, name="nowhere", episodes=1, seeds="[0]", extra_variant=False))
+    with socket.socket() as s:  # a port nobody listens at
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    started = time.time()
+    with pytest.raises(ValueError, match=f"no Ray cluster answers at '127.0.0.1:{port}'"):
+        run_spec(spec, tmp_path / "out", address=f"127.0.0.1:{port}")
+    assert time.time() - started < 30
+    with pytest.raises(ValueError, match="--address must be HOST:PORT"):
+        run_spec(spec, tmp_path / "out", address="headnode")
+    blocker = tmp_path / "a-file"
+    blocker.write_text("")
+    for executor in ("serial", "ray"):
+        with pytest.raises(ValueError, match=f"the results folder {blocker / 'out'} cannot be written"):
+            run_spec(spec, blocker / "out", executor=executor)
+    ray.init(num_cpus=0, include_dashboard=False, log_to_driver=False)
+    try:  # a cluster without a CPU would queue the runs forever
+        with pytest.raises(ValueError, match="has no CPU to train a run on"):
+            run_spec(spec, tmp_path / "out")
+    finally:
+        ray.shutdown()
+
+
+def test_a_run_whose_ray_worker_is_killed_is_started_again_and_resumes_from_its_checkpoint(tmp_path):
+    spec_path = write_spec(tmp_path, name="retry", episodes=8, seeds="[0]", extra_variant=False, checkpoint_every=2, steps=60)
+    spec = load_spec(spec_path)
+    (cfg,) = spec.runs()
+    out = tmp_path / "out"
+    folder = cfg.folder(out)
+    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    proc = subprocess.Popen([sys.executable, "-m", "sb3_mpqdpg.experiments", "run", str(spec_path), "--out", str(out),
+                             "--num-cpus", "1"], cwd=REPO, env=env, start_new_session=True,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)  # fmt: skip
+    try:
+        state_file, deadline, worker = folder / "checkpoint" / "state.json", time.time() + 240, None
+        while time.time() < deadline and worker is None:
+            if state_file.exists() and json.loads(state_file.read_text())["episodes"] >= 2:
+                worker = int((folder / "run.lock").read_text())  # the Ray worker training the run
+            time.sleep(0.2)
+        assert worker is not None and worker != proc.pid
+        os.kill(worker, signal.SIGKILL)
+        _, err = proc.communicate(timeout=300)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+    assert proc.returncode == 0, err[-3000:]
+    done = json.loads((folder / "done.json").read_text())
+    assert done["episodes"] == 8 and done["resumes"] == 1  # started again by Ray, from the checkpoint
+    whole = tmp_path / "whole"
+    run_spec(spec, whole, executor="serial")
+    for name in ("episodes.csv", "eval.csv"):
+        kept, uninterrupted = (
+            [{k: v for k, v in r.items() if k != "wall_time"} for r in read_rows(f / name)]
+            for f in (folder, cfg.folder(whole))
+        )
+        assert [int(r["episode"]) for r in kept] == [int(r["episode"]) for r in uninterrupted]  # each episode once
+        assert kept == uninterrupted, name

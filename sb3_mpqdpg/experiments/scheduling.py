@@ -9,6 +9,7 @@ from __future__ import annotations
 import fnmatch
 import json
 import os
+import socket
 import sys
 import threading
 import time
@@ -40,6 +41,38 @@ def _run_unless_late(cfg: RunConfig, out: str | Path, deadline: float | None, re
     if deadline is not None and time.time() >= deadline:
         return None
     return run_one(cfg, out, deadline, rebuild)
+
+
+#: how often Ray starts a run again whose worker or node died before it finished
+TASK_RETRIES = 3
+
+
+def check_reachable(address: str, timeout: float = 10.0) -> None:
+    """``ValueError`` naming ``address`` unless something accepts a connection at it within ``timeout`` seconds
+    (``"auto"`` and ``ray://`` addresses are Ray's to resolve)."""
+    if address == "auto" or address.startswith("ray://"):
+        return
+    host, _, port = address.rpartition(":")
+    if not host or not port.isdigit():
+        raise ValueError(f"--address must be HOST:PORT (a Ray head's GCS address), 'auto' or ray://..., got {address!r}")
+    try:
+        socket.create_connection((host, int(port)), timeout=timeout).close()
+    except OSError as exc:
+        raise ValueError(f"no Ray cluster answers at {address!r} within {timeout:.0f} s ({exc}); start one with "
+                         f"`ray start --head` and give the address it prints") from None  # fmt: skip
+
+
+def check_writable(out: Path) -> Path:
+    """``out``, made if missing, or ``ValueError`` naming it where runs cannot write there (on a cluster every
+    node writes into it: a shared file system, docs/experiments.md)."""
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        probe = out / f".write-test-{os.getpid()}"
+        probe.write_text("")
+        probe.unlink()
+    except OSError as exc:
+        raise ValueError(f"the results folder {out} cannot be written: {exc}") from None
+    return out
 
 
 def select_runs(spec: Spec, only: list[str] | None = None) -> list[RunConfig]:
@@ -78,8 +111,7 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
     if time_limit is not None and not (isinstance(time_limit, (int, float)) and time_limit >= 0):
         raise ValueError(f"time_limit must be a number of seconds >= 0, got {time_limit!r}")
     deadline = None if time_limit is None else time.time() + time_limit
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = check_writable(Path(out))
     runs = select_runs(spec, only)
     todo = [r for r in runs if not is_finished(r, out)]
     results = [json.loads((r.folder(out) / "done.json").read_text()) for r in runs if r not in todo]
@@ -156,10 +188,16 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
 
     if not ray.is_initialized():
         if address:
+            check_reachable(address)  # ray.init waits minutes for an address nobody answers at
             ray.init(address=address, log_to_driver=False)
         else:
             ray.init(num_cpus=num_cpus or os.cpu_count(), include_dashboard=False, log_to_driver=False)
-    remote = ray.remote(num_cpus=1, max_retries=0)(_run_unless_late)
+    if ray.cluster_resources().get("CPU", 0) < 1:  # every run needs one: the tasks would wait forever
+        raise ValueError(f"the Ray cluster {address or '(local)'} has no CPU to train a run on "
+                         f"(its resources: {ray.cluster_resources()})")  # fmt: skip
+    # a worker or node that dies (killed, out of memory, a node lost) is a system failure: Ray starts the task
+    # again, and the run resumes from its last checkpoint; an exception the run raises is not retried
+    remote = ray.remote(num_cpus=1, max_retries=TASK_RETRIES)(_run_unless_late)
     pending = {remote.remote(cfg, str(out.resolve()), deadline, rebuild): cfg for cfg in todo}
     while pending:
         show(len(pending))
