@@ -1,0 +1,63 @@
+"""A sweep on a real Ray cluster started with Ray's own CLI (a head and a second node, one CPU each, as separate
+processes on this machine) finishes on both nodes and survives the second node's death."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from experiment_helpers import REPO, read_rows, write_spec
+from sb3_mpqdpg.experiments import load_spec, run_spec
+from sb3_mpqdpg.experiments.local_cluster import RAY, LocalCluster, parent_of
+
+pytestmark = pytest.mark.skipif(not RAY.exists(), reason="Ray's command line is not installed")
+
+
+def test_a_sweep_on_a_two_node_cluster_survives_the_death_of_a_node(tmp_path):
+    spec_path = write_spec(
+        tmp_path, name="cluster", episodes=8, seeds="[0, 1]", extra_variant=False, checkpoint_every=2, steps=60
+    )
+    spec = load_spec(spec_path)
+    out = tmp_path / "out"
+    cluster = LocalCluster(nodes=2, cpus_per_node=1, env={"PYTHONPATH": str(REPO)})
+    try:
+        sweep = subprocess.Popen([sys.executable, "-m", "sb3_mpqdpg.experiments", "run", str(spec_path), "--out", str(out),
+                                  "--address", cluster.address], cwd=REPO, env={**os.environ, "PYTHONPATH": str(REPO)},
+                                 start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)  # fmt: skip
+        try:
+            # both runs train at once, one on each node; find the second node's and kill the node under it
+            deadline, on_node = time.time() + 240, None
+            while time.time() < deadline and on_node is None:
+                node = cluster.processes(1)
+                for cfg in spec.runs():
+                    state = cfg.folder(out) / "checkpoint" / "state.json"
+                    if state.exists() and json.loads(state.read_text())["episodes"] >= 2:
+                        pid = int((cfg.folder(out) / "run.lock").read_text())
+                        if parent_of(pid) in node:
+                            on_node = (cfg, pid)
+                time.sleep(0.2)
+            assert on_node is not None, "no run trained on the second node"
+            cfg, worker = on_node
+            cluster.kill(1, [worker])
+            _, err = sweep.communicate(timeout=400)
+        finally:
+            if sweep.poll() is None:
+                os.killpg(sweep.pid, signal.SIGKILL)
+    finally:
+        cluster.stop()
+    assert sweep.returncode == 0, err[-3000:]
+    assert json.loads((cfg.folder(out) / "done.json").read_text())["resumes"] == 1  # on the head, from its checkpoint
+    whole = tmp_path / "whole"
+    run_spec(spec, whole, executor="serial")
+    for run in spec.runs():
+        for name in ("episodes.csv", "eval.csv"):
+            kept, uninterrupted = (
+                [{k: v for k, v in r.items() if k != "wall_time"} for r in read_rows(run.folder(f) / name)]
+                for f in (out, whole)
+            )
+            assert [int(r["episode"]) for r in kept] == list(range(1, 9)) if name == "episodes.csv" else True
+            assert kept == uninterrupted, (run.name, name)
