@@ -627,3 +627,21 @@ def test_a_run_whose_ray_worker_is_killed_is_started_again_and_resumes_from_its_
         )
         assert [int(r["episode"]) for r in kept] == [int(r["episode"]) for r in uninterrupted]  # each episode once
         assert kept == uninterrupted, name
+
+
+def test_every_ray_node_is_asked_whether_it_can_write_the_results_folder(tmp_path, monkeypatch):
+    import ray
+
+    from sb3_mpqdpg.experiments import scheduling
+
+    spec = load_spec(write_spec(tmp_path, name="probe", episodes=1, seeds="[0]", extra_variant=False))
+    out = tmp_path / "out"
+    ray.init(num_cpus=1, include_dashboard=False, log_to_driver=False)
+    try:
+        scheduling.check_every_node_writes(out.parent)  # the node can
+        (tmp_path / "ro").write_text("")  # a "folder" no node can write into: a file
+        with pytest.raises(ValueError, match="cannot be written from every node of the cluster"):
+            scheduling.check_every_node_writes(tmp_path / "ro")
+        assert len(run_spec(spec, out)) == 1
+    finally:
+        ray.shutdown()

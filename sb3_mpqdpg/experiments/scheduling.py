@@ -75,6 +75,35 @@ def check_writable(out: Path) -> Path:
     return out
 
 
+def check_every_node_writes(out: Path, timeout: float = 60.0) -> None:
+    """``ValueError`` naming the nodes of the Ray cluster (those with a CPU, where runs train) that cannot write
+    into ``out``: a run's checkpoint must be where the node that goes on with it can read it."""
+    import ray
+    from ray.util.scheduling_strategies import NodeAffinitySchedulingStrategy
+
+    def probe(folder: str) -> str | None:
+        try:
+            path = Path(folder) / f".node-write-test-{os.getpid()}"
+            path.write_text("")
+            path.unlink()
+        except OSError as exc:
+            return f"{type(exc).__name__}: {exc}"
+        return None
+
+    remote = ray.remote(num_cpus=0)(probe)  # runs beside busy CPUs
+    nodes = [n for n in ray.nodes() if n["Alive"] and n["Resources"].get("CPU", 0) >= 1]
+    refs = [remote.options(scheduling_strategy=NodeAffinitySchedulingStrategy(n["NodeID"], soft=False)).remote(str(out.resolve()))
+            for n in nodes]  # fmt: skip
+    try:
+        answers = ray.get(refs, timeout=timeout)
+    except ray.exceptions.GetTimeoutError:
+        raise ValueError(f"the cluster's nodes did not say within {timeout:.0f} s whether they can write {out}") from None
+    bad = {f"{n['NodeManagerAddress']} ({n['NodeID'][:8]})": why for n, why in zip(nodes, answers, strict=True) if why}
+    if bad:
+        raise ValueError(f"the results folder {out} cannot be written from every node of the cluster: {bad}; give all "
+                         f"nodes one shared folder (--out on a shared file system)")  # fmt: skip
+
+
 def select_runs(spec: Spec, only: list[str] | None = None) -> list[RunConfig]:
     """The spec's runs, or those whose name matches one of the shell patterns ``only``, in the
     patterns' order (a queue: the first pattern's runs first), the spec's order within a pattern."""
@@ -195,6 +224,7 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
     if ray.cluster_resources().get("CPU", 0) < 1:  # every run needs one: the tasks would wait forever
         raise ValueError(f"the Ray cluster {address or '(local)'} has no CPU to train a run on "
                          f"(its resources: {ray.cluster_resources()})")  # fmt: skip
+    check_every_node_writes(out)
     # a worker or node that dies (killed, out of memory, a node lost) is a system failure: Ray starts the task
     # again, and the run resumes from its last checkpoint; an exception the run raises is not retried
     remote = ray.remote(num_cpus=1, max_retries=TASK_RETRIES)(_run_unless_late)
