@@ -59,7 +59,8 @@ def parse_args(argv=None) -> argparse.Namespace:
     parser.add_argument("--resume", action="store_true", help="continue from the last checkpoint in OUT")
     parser.add_argument("--replay", action="store_true", help="replay the published agent instead of training")
     parser.add_argument("--algo", default="mpqdpg",
-                        help="--replay: whose published agent (default mpqdpg; ddpg_paper: the DDPG baseline)")  # fmt: skip
+                        help="--replay: whose published agent (default mpqdpg; ddpg_paper: the paper-faithful DDPG baseline; "
+                             "ddpg, td3: SB3's, on the tracking formulation)")  # fmt: skip
     parser.add_argument("--exp-id", type=int, default=1,
                         help="--replay: the agent's experiment id (default 1, the published one; see trained_agents/README.md)")  # fmt: skip
     parser.add_argument(

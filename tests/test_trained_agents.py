@@ -26,6 +26,8 @@ def test_published_agent_replays_to_its_printed_total(path):
     source = yaml.safe_load((path.parent / "source.yml").read_text())
     env_id = path.stem
     model = load_model(f"{source['algo']}:{path}")
-    record = run_episode(model, gym.make(env_id, **saved_env_kwargs(path)), seed=0, options=FIXED_STARTS[source["trajectory"]])
+    record = run_episode(
+        model, gym.make(env_id, **saved_env_kwargs(path)), seed=0, options=FIXED_STARTS.get(source["trajectory"])
+    )
     assert record.total_reward == pytest.approx(source["fixed_start_replay"]["total_reward"], rel=1e-6, abs=2e-3)
     assert record.rms_error == pytest.approx(source["fixed_start_replay"]["rms_error"], abs=2e-3)

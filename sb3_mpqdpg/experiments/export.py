@@ -123,14 +123,15 @@ def export_agent(spec: Spec, out: str | Path, variant: str, trajectory: str, to:
 
 
 def _replay(cfg: RunConfig, path: Path) -> dict[str, float]:
-    """Load the written agent back and run it once, deterministically, from the fixed start."""
+    """Load the written agent back and run it once, deterministically, from the fixed start (a generalist trained
+    on random references: from ``reset(seed=0)``, its reference and start drawn from seed 0)."""
     import gymnasium as gym
 
     from envs.trajectories import FIXED_STARTS
     from sb3_mpqdpg.rollout import run_episode
 
     agent = algorithm_class(cfg.algo).load(path, device="cpu")
-    record = run_episode(agent, gym.make(cfg.env_id, **run_env_kwargs(cfg)), seed=0, options=FIXED_STARTS[cfg.trajectory])
+    record = run_episode(agent, gym.make(cfg.env_id, **run_env_kwargs(cfg)), seed=0, options=FIXED_STARTS.get(cfg.trajectory))
     return {key: round(float(value), 3) for key, value in record.summary().items()}
 
 
@@ -143,7 +144,8 @@ def write_index(to: str | Path) -> Path:
              "agent for the env; `make demo MODE=replay` replays MPQ-DPG's (`DEMO_ARGS=\"--trajectory RT2\"`; `--algo ddpg_paper`",
              "the DDPG baseline's; `--exp-id K` another id); any of them with",
              "`python -m sb3_mpqdpg.zoo enjoy --algo ALGO --env ENV -f trained_agents --exp-id K --no-render`, or",
-             "`python -m sb3_mpqdpg.evaluate ALGO:PATH.zip los-pid --env ENV`. Fixed start: `envs.trajectories.FIXED_STARTS`.", "",
+             "`python -m sb3_mpqdpg.evaluate ALGO:PATH.zip los-pid --env ENV`. Fixed start: `envs.trajectories.FIXED_STARTS`",
+             "(`RemusTracking-Random-v0`: `reset(seed=0)`, its reference and start drawn from seed 0).", "",
              ("| agent | spec / variant / seed | training episode | best evaluation in training (mean over the run's eval starts) "
               "| fixed-start replay: total reward | RMS error (m) |"),
              "|---|---|---|---|---|---|"]  # fmt: skip
