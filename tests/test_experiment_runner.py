@@ -645,3 +645,21 @@ def test_every_ray_node_is_asked_whether_it_can_write_the_results_folder(tmp_pat
         assert len(run_spec(spec, out)) == 1
     finally:
         ray.shutdown()
+
+
+def test_a_cluster_whose_cpus_are_busy_says_so_and_runs_once_one_is_free(tmp_path, capsys):
+    import ray
+
+    spec = load_spec(write_spec(tmp_path, name="busy", episodes=1, seeds="[0]", extra_variant=False))
+    ray.init(num_cpus=1, include_dashboard=False, log_to_driver=False)
+    try:
+        def hold(seconds):
+            time.sleep(seconds)
+
+        busy = ray.remote(num_cpus=1)(hold).remote(8)  # other work holds the one CPU
+        time.sleep(3)
+        assert len(run_spec(spec, tmp_path / "out")) == 1
+        ray.get(busy)
+    finally:
+        ray.shutdown()
+    assert "no CPU of the cluster (local) is free now (1 in all" in capsys.readouterr().err

@@ -225,6 +225,9 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
         raise ValueError(f"the Ray cluster {address or '(local)'} has no CPU to train a run on "
                          f"(its resources: {ray.cluster_resources()})")  # fmt: skip
     check_every_node_writes(out)
+    if todo and ray.available_resources().get("CPU", 0) < 1:  # say so, rather than seem to hang
+        bar.write(f"no CPU of the cluster {address or '(local)'} is free now ({ray.cluster_resources().get('CPU', 0):g} in all, "
+                  "busy with other work): the runs start as CPUs come free", file=sys.stderr)  # fmt: skip
     # a worker or node that dies (killed, out of memory, a node lost) is a system failure: Ray starts the task
     # again, and the run resumes from its last checkpoint; an exception the run raises is not retried
     remote = ray.remote(num_cpus=1, max_retries=TASK_RETRIES)(_run_unless_late)
