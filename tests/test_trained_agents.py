@@ -18,7 +18,7 @@ FOUND = find_agents(AGENTS, env_id=None, exp_id=None)
 
 def test_every_env_has_a_published_mpqdpg_agent():
     published = {path.parent.name for path in find_agents(AGENTS, algo="mpqdpg")}
-    assert published == {"RemusTracking-RT1-v0_1", "RemusTracking-RT2-v0_1"}
+    assert published == {"RemusTracking-RT1-v0_1", "RemusTracking-RT2-v0_1", "RemusTracking-Random-v0_1"}
 
 
 @pytest.mark.parametrize("path", FOUND, ids=[f"{p.parents[1].name}/{p.parent.name}" for p in FOUND])
