@@ -653,6 +653,7 @@ def test_a_cluster_whose_cpus_are_busy_says_so_and_runs_once_one_is_free(tmp_pat
     spec = load_spec(write_spec(tmp_path, name="busy", episodes=1, seeds="[0]", extra_variant=False))
     ray.init(num_cpus=1, include_dashboard=False, log_to_driver=False)
     try:
+
         def hold(seconds):
             time.sleep(seconds)
 
