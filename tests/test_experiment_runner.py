@@ -664,3 +664,27 @@ def test_a_cluster_whose_cpus_are_busy_says_so_and_runs_once_one_is_free(tmp_pat
     finally:
         ray.shutdown()
     assert "no CPU of the cluster (local) is free now (1 in all" in capsys.readouterr().err
+
+
+def test_a_cluster_whose_cpus_stay_busy_is_an_error_within_the_wait(tmp_path, monkeypatch):
+    import ray
+
+    from sb3_mpqdpg.experiments import scheduling
+
+    monkeypatch.setattr(scheduling, "CPU_WAIT", 3.0)
+    spec = load_spec(write_spec(tmp_path, name="stuck", episodes=1, seeds="[0]", extra_variant=False))
+    ray.init(num_cpus=1, include_dashboard=False, log_to_driver=False)
+    try:
+
+        def hold(seconds):
+            time.sleep(seconds)
+
+        busy = ray.remote(num_cpus=1)(hold).remote(30)
+        time.sleep(3)
+        started = time.time()
+        with pytest.raises(ValueError, match="no CPU of the Ray cluster \\(local\\) came free within 3 s"):
+            run_spec(spec, tmp_path / "out")
+        assert time.time() - started < 20
+        ray.cancel(busy, force=True)
+    finally:
+        ray.shutdown()

@@ -45,6 +45,8 @@ def _run_unless_late(cfg: RunConfig, out: str | Path, deadline: float | None, re
 
 #: how often Ray starts a run again whose worker or node died before it finished
 TASK_RETRIES = 3
+#: seconds a sweep waits for a CPU of a cluster busy with other work before it gives up
+CPU_WAIT = 300.0
 
 
 def check_reachable(address: str, timeout: float = 10.0) -> None:
@@ -225,9 +227,15 @@ def run_spec(spec: Spec, out: str | Path, address: str | None = None, num_cpus: 
         raise ValueError(f"the Ray cluster {address or '(local)'} has no CPU to train a run on "
                          f"(its resources: {ray.cluster_resources()})")  # fmt: skip
     check_every_node_writes(out)
-    if todo and ray.available_resources().get("CPU", 0) < 1:  # say so, rather than seem to hang
+    if todo and ray.available_resources().get("CPU", 0) < 1:  # say so, wait a bounded time, never hang
         bar.write(f"no CPU of the cluster {address or '(local)'} is free now ({ray.cluster_resources().get('CPU', 0):g} in all, "
-                  "busy with other work): the runs start as CPUs come free", file=sys.stderr)  # fmt: skip
+                  f"busy with other work): waiting up to {CPU_WAIT:.0f} s for one", file=sys.stderr)  # fmt: skip
+        waited = time.time() + CPU_WAIT
+        while ray.available_resources().get("CPU", 0) < 1:
+            if time.time() >= waited:
+                raise ValueError(f"no CPU of the Ray cluster {address or '(local)'} came free within {CPU_WAIT:.0f} s "
+                                 "(all busy with other work); run again when one is")  # fmt: skip
+            time.sleep(1.0)
     # a worker or node that dies (killed, out of memory, a node lost) is a system failure: Ray starts the task
     # again, and the run resumes from its last checkpoint; an exception the run raises is not retried
     remote = ray.remote(num_cpus=1, max_retries=TASK_RETRIES)(_run_unless_late)
