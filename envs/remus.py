@@ -104,8 +104,8 @@ class RemusCoefficients:
         )  # fmt: skip
 
 
-def wrap_angle(angle: float) -> float:
-    """``angle`` wrapped to [-pi, pi)."""
+def wrap_angle(angle: float | np.ndarray) -> float | np.ndarray:
+    """``angle`` wrapped to [-pi, pi) (a number, or each element of an array)."""
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 

@@ -138,11 +138,6 @@ def guidance_many(states: np.ndarray, d: np.ndarray, vd: np.ndarray, ad: np.ndar
     return psi_d, np.hypot(v_cmd[:, 0], v_cmd[:, 1]), course_rate
 
 
-def wrap_angles(angles: np.ndarray) -> np.ndarray:
-    """:func:`envs.remus.wrap_angle` of an array."""
-    return (angles + math.pi) % (2.0 * math.pi) - math.pi
-
-
 class BatchedController:
     """A controller on ``N`` envs stepped side by side: one call gives every active env its input.
 
@@ -154,7 +149,6 @@ class BatchedController:
     def __init__(self, controller: TrackingController, envs: list[gym.Env]):
         self.controller = controller
         self.clones = [controller.for_env(env) for env in envs]
-        self.envs = [clone.env for clone in self.clones]
 
     def act(self, indices: list[int], observations: np.ndarray) -> np.ndarray:
         """Inputs ``[len(indices), 2]`` (float32, saturated) for the envs ``indices`` (all at the same time)."""

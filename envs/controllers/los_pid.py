@@ -7,7 +7,8 @@ import math
 import gymnasium as gym
 import numpy as np
 
-from envs.controllers.base import TrackingController, guidance_many, wrap_angles
+from envs.controllers.base import TrackingController, guidance_many
+from envs.remus import wrap_angle
 
 
 class LOSPID(TrackingController):
@@ -54,7 +55,7 @@ class LOSPID(TrackingController):
     def control_many(self, t: float, states: np.ndarray, d: np.ndarray, vd: np.ndarray, ad: np.ndarray) -> np.ndarray:
         psi, u, r = states[:, 2], states[:, 3], states[:, 5]
         psi_d, speed_cmd, r_ff = guidance_many(states, d, vd, ad, self.k_pos, self.v_corr_max)
-        r_cmd = r_ff + self.k_psi * wrap_angles(psi_d - psi)
+        r_cmd = r_ff + self.k_psi * wrap_angle(psi_d - psi)
         delta = -self.rudder_ff / np.maximum(u, self.u_min) * r_cmd - self.k_r * (r_cmd - r)
         u_d = np.clip(speed_cmd, self.u_min, self.u_max)
         thrust = self.drag * u_d * np.abs(u_d) + self.m1 * self.k_u * (u_d - u)

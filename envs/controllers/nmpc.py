@@ -60,7 +60,7 @@ class NMPC(TrackingController):
         opti.subject_to(X[:, 0] == x0)
         for i in range(horizon):
             nxt = integrate_unchecked(*(X[j, i] for j in range(6)), U[0, i], U[1, i], e.Ts, k, e.integrator, e.substeps,
-                             ca.cos, ca.sin)  # fmt: skip
+                                      ca.cos, ca.sin)  # fmt: skip
             opti.subject_to(X[:, i + 1] == ca.vertcat(*nxt))
             err = X[0:2, i] - ref[:, i]
             cost += ca.dot(err, err) + ca.mtimes([U[:, i].T, H, U[:, i]])

@@ -1,7 +1,7 @@
 """A Ray cluster of several nodes on this machine, started with Ray's own command line (``ray start --block``, one
 process group a node), for trying the runner's ``--address`` and for the tests and benchmarks that need a real
 cluster. Each node has its own CPUs; stopping it kills its process group and the workers it started (Ray's workers
-start sessions of their own), nothing else::
+run in process groups of their own), nothing else::
 
     with LocalCluster(nodes=2, cpus_per_node=1) as cluster:
         run_spec(spec, out, address=cluster.address)
