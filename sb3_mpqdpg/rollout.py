@@ -103,8 +103,10 @@ def run_episodes(controller: Any, env: gym.Env, starts: list[tuple[int | None, d
 
     if len(starts) > 1:
         envs = [copy.deepcopy(_without_checkers(env)) for _ in starts]
-        batched = controller.batched(envs) if hasattr(controller, "batched") else None
-        if batched is not None or not hasattr(controller, "batched"):  # a learned agent: predict on the batch
+        if not hasattr(controller, "batched"):  # a learned agent: its own predict on the batch
+            return _side_by_side(controller, None, envs, starts)
+        batched = controller.batched(envs)
+        if batched is not None:
             return _side_by_side(controller, batched, envs, starts)
     return [run_episode(controller, env, seed=seed, options=options) for seed, options in starts]
 

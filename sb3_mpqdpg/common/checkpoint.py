@@ -22,11 +22,9 @@ class StepCheckpointCallback(BaseCallback):
         if not (isinstance(save_freq, int) and save_freq >= 1):
             raise ValueError(f"save_freq must be an integer >= 1, got {save_freq!r}")
         self.save_freq, self.save_path, self.name_prefix = save_freq, save_path, name_prefix
-        self._last_saved: int | None = None
-        self._saved_at = 0
+        self._saved_at = 0  # the steps of the last checkpoint (or where training began)
 
     def _on_training_start(self) -> None:
-        self._last_saved = self.num_timesteps - self.num_timesteps % self.save_freq
         self._saved_at = self.num_timesteps
 
     def _save(self) -> None:
@@ -36,11 +34,9 @@ class StepCheckpointCallback(BaseCallback):
         self.model.save_replay_buffer(os.path.join(self.save_path, f"{self.name_prefix}_replay_buffer_{steps}_steps.pkl"))
         self._saved_at = steps
 
-    def _on_rollout_start(self) -> None:
-        due = self.num_timesteps - self.num_timesteps % self.save_freq
-        if self.num_timesteps > 0 and due > (self._last_saved or 0):
+    def _on_rollout_start(self) -> None:  # a multiple of save_freq passed since the last checkpoint
+        if self.num_timesteps // self.save_freq > self._saved_at // self.save_freq:
             self._save()
-            self._last_saved = due
 
     def _on_training_end(self) -> None:  # the last steps too, after their gradient steps
         if self.num_timesteps != self._saved_at:
