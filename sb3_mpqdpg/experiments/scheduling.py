@@ -64,16 +64,29 @@ def check_reachable(address: str, timeout: float = 10.0) -> None:
                          f"`ray start --head` and give the address it prints") from None  # fmt: skip
 
 
+def write_error(folder: str | Path) -> str | None:
+    """Why a file cannot be written and deleted in ``folder``; None where it can (the folder is not made:
+    on a node without the shared file system it must not appear)."""
+    try:
+        path = Path(folder) / f".write-test-{os.getpid()}"
+        path.write_text("")
+        path.unlink()
+    except OSError as exc:
+        return f"{type(exc).__name__}: {exc}"
+    return None
+
+
 def check_writable(out: Path) -> Path:
     """``out``, made if missing, or ``ValueError`` naming it where runs cannot write there (on a cluster every
     node writes into it: a shared file system, docs/experiments.md)."""
     try:
         out.mkdir(parents=True, exist_ok=True)
-        probe = out / f".write-test-{os.getpid()}"
-        probe.write_text("")
-        probe.unlink()
     except OSError as exc:
-        raise ValueError(f"the results folder {out} cannot be written: {exc}") from None
+        why = f"{type(exc).__name__}: {exc}"
+    else:
+        why = write_error(out)
+    if why:
+        raise ValueError(f"the results folder {out} cannot be written: {why}")
     return out
 
 
@@ -83,16 +96,7 @@ def check_every_node_writes(out: Path, timeout: float = 60.0) -> None:
     import ray
     from ray.util.scheduling_strategies import NodeAffinitySchedulingStrategy
 
-    def probe(folder: str) -> str | None:
-        try:
-            path = Path(folder) / f".node-write-test-{os.getpid()}"
-            path.write_text("")
-            path.unlink()
-        except OSError as exc:
-            return f"{type(exc).__name__}: {exc}"
-        return None
-
-    remote = ray.remote(num_cpus=0)(probe)  # runs beside busy CPUs
+    remote = ray.remote(num_cpus=0)(write_error)  # runs beside busy CPUs
     nodes = [n for n in ray.nodes() if n["Alive"] and n["Resources"].get("CPU", 0) >= 1]
     refs = [remote.options(scheduling_strategy=NodeAffinitySchedulingStrategy(n["NodeID"], soft=False)).remote(str(out.resolve()))
             for n in nodes]  # fmt: skip
