@@ -36,6 +36,11 @@ def read_rows(path):
         return list(csv.DictReader(f))
 
 
+def rows_but_wall_time(path):
+    """A run's CSV rows without their wall time: what an interrupted run and an uninterrupted one share."""
+    return [{k: v for k, v in row.items() if k != "wall_time"} for row in read_rows(path)]
+
+
 def _clone_without_models(folder):
     """What a clone of a results folder has of a run: its rows and state.json, not the large files."""
     for name in ("model.zip", "replay_buffer.pkl", "random_state.pkl"):

@@ -10,7 +10,7 @@ import time
 
 import pytest
 
-from experiment_helpers import REPO, read_rows, write_spec
+from experiment_helpers import REPO, rows_but_wall_time, write_spec
 from sb3_mpqdpg.experiments import load_spec, run_spec
 from sb3_mpqdpg.experiments.local_cluster import RAY, LocalCluster, parent_of
 
@@ -55,9 +55,7 @@ def test_a_sweep_on_a_two_node_cluster_survives_the_death_of_a_node(tmp_path):
     run_spec(spec, whole, executor="serial")
     for run in spec.runs():
         for name in ("episodes.csv", "eval.csv"):
-            kept, uninterrupted = (
-                [{k: v for k, v in r.items() if k != "wall_time"} for r in read_rows(run.folder(f) / name)]
-                for f in (out, whole)
-            )
-            assert [int(r["episode"]) for r in kept] == list(range(1, 9)) if name == "episodes.csv" else True
+            kept, uninterrupted = (rows_but_wall_time(run.folder(f) / name) for f in (out, whole))
+            if name == "episodes.csv":
+                assert [int(r["episode"]) for r in kept] == list(range(1, 9))  # each episode once
             assert kept == uninterrupted, (run.name, name)

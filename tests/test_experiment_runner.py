@@ -17,7 +17,7 @@ from sb3_mpqdpg.experiments import load_spec, report, run_spec, table_rows
 from sb3_mpqdpg.experiments.tables import runs_table
 from sb3_mpqdpg.experiments.folders import episodes_written
 
-from experiment_helpers import REPO, SMALL, _clone_without_models, read_rows, write_spec
+from experiment_helpers import REPO, SMALL, _clone_without_models, read_rows, rows_but_wall_time, write_spec
 
 
 def test_tiny_spec_runs_through_ray(tmp_path):
@@ -96,11 +96,7 @@ def test_a_killed_run_resumes_from_its_checkpoint(tmp_path):
     whole = tmp_path / "whole"
     run_spec(spec, whole, executor="serial")
     for name in ("episodes.csv", "eval.csv"):
-        kept, uninterrupted = (
-            [{k: v for k, v in r.items() if k != "wall_time"} for r in read_rows(f / name)]
-            for f in (folder, cfg.folder(whole))
-        )
-        assert kept == uninterrupted, name
+        assert rows_but_wall_time(folder / name) == rows_but_wall_time(cfg.folder(whole) / name), name
 
 
 def test_a_finished_run_is_extended_when_the_spec_asks_for_more_episodes(tmp_path):
@@ -359,9 +355,7 @@ def test_a_run_stopped_and_resumed_twice_writes_what_an_uninterrupted_run_writes
         assert run_one(cfg, cut, deadline=time.time())["episodes"] == 4
         assert run_one(cfg, cut)["resumes"] == 2
         for name in ("episodes.csv", "eval.csv"):
-            expected, got = (read_rows(cfg.folder(o) / name) for o in (whole, cut))
-            for row in expected + got:
-                row.pop("wall_time", None)
+            expected, got = (rows_but_wall_time(cfg.folder(o) / name) for o in (whole, cut))
             assert got == expected and len(got) == {"episodes.csv": 6, "eval.csv": 3}[name], (cfg.name, name)
 
 
@@ -409,9 +403,7 @@ def test_a_crash_while_a_checkpoint_is_written_loses_nothing(tmp_path, monkeypat
     assert run_one(cfg, cut)["resumes"] == 1
     assert sorted(p.name for p in cfg.folder(cut).iterdir() if p.name.startswith("checkpoint")) == ["checkpoint"]
     for name in ("episodes.csv", "eval.csv"):
-        expected, got = (read_rows(cfg.folder(o) / name) for o in (whole, cut))
-        for row in expected + got:
-            row.pop("wall_time", None)
+        expected, got = (rows_but_wall_time(cfg.folder(o) / name) for o in (whole, cut))
         assert got == expected and len(got) == {"episodes.csv": 6, "eval.csv": 3}[name], name
 
 
@@ -447,10 +439,8 @@ def test_a_run_whose_checkpoint_a_clone_lacks_is_rebuilt_from_episode_0_and_goes
     rows = {name: read_rows(folder / name) for name in kept}
     for name in kept:
         assert rows[name][: len(kept[name])] == kept[name], name  # as kept, wall times too
-        expected = read_rows(cfg6.folder(whole) / name)
-        for row in expected + rows[name]:
-            row.pop("wall_time", None)
-        assert rows[name] == expected, name  # the extension is an uninterrupted run's
+        # the extension is an uninterrupted run's
+        assert rows_but_wall_time(folder / name) == rows_but_wall_time(cfg6.folder(whole) / name), name
     final = json.loads((folder / "checkpoint" / "state.json").read_text())
     assert final["resumed_at"] == [4] and final["rebuilt"]["episodes"] == 4 and final["resumes"] == 1
 
@@ -621,10 +611,7 @@ def test_a_run_whose_ray_worker_is_killed_is_started_again_and_resumes_from_its_
     whole = tmp_path / "whole"
     run_spec(spec, whole, executor="serial")
     for name in ("episodes.csv", "eval.csv"):
-        kept, uninterrupted = (
-            [{k: v for k, v in r.items() if k != "wall_time"} for r in read_rows(f / name)]
-            for f in (folder, cfg.folder(whole))
-        )
+        kept, uninterrupted = (rows_but_wall_time(f / name) for f in (folder, cfg.folder(whole)))
         assert [int(r["episode"]) for r in kept] == [int(r["episode"]) for r in uninterrupted]  # each episode once
         assert kept == uninterrupted, name
 
