@@ -72,8 +72,9 @@ class RemusCoefficients:
             name, value = f.name, getattr(self, f.name)
             if not math.isfinite(value):
                 raise ValueError(f"RemusCoefficients.{name} must be finite, got {value!r}")
-        if np.linalg.det(self.mass_matrix) <= 0:
-            raise ValueError("RemusCoefficients: the mass matrix M must be invertible (det > 0)")
+        M = self.mass_matrix
+        if np.linalg.eigvalsh(0.5 * (M + M.T)).min() <= 0:
+            raise ValueError(f"RemusCoefficients: the mass matrix M must be positive definite (x' M x > 0), got {M.tolist()}")
 
     @cached_property
     def mass_matrix(self) -> np.ndarray:

@@ -14,6 +14,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from envs.disturbances import Actuators, OceanCurrent, SensorNoise, check_uncertainty, perturb_coefficients
 from envs.remus import INTEGRATORS, MAX_RUDDER, MAX_THRUST, RemusCoefficients, integrate_unchecked, wrap_angle
 from envs.trajectories import (
     PAPER_TASKS,
@@ -105,6 +106,23 @@ class RemusTrackingEnv(gym.Env):
         error at reset, in the body frame over 1 m: integral action for a steady offset (None: off).
     :param random_families: ``trajectory="random"``: the families drawn from, any of
         ``("circle", "spiral", "sine", "line")`` (all by default).
+    :param current: ours, an ocean current (:class:`envs.disturbances.OceanCurrent`, or a mapping of its
+        fields, or a speed in m/s; None: still water, the paper's). With a current, the state's ``u`` and
+        ``v`` are the velocities relative to the water and ``info["current"]`` the current's earth-frame
+        velocity ``[V_x, V_y]`` over the step.
+    :param coefficient_uncertainty: ours, ``k`` in [0, 1): at every reset the vehicle's hydrodynamic
+        coefficients are each scaled by a factor drawn in ``[1 - k, 1 + k]``
+        (:func:`envs.disturbances.perturb_coefficients`); ``coefficients`` stays the nominal model that
+        controllers are given (0: off).
+    :param plant_coefficients: ours, the vehicle's true coefficients where they differ from ``coefficients``
+        (one fixed perturbed model; ``coefficient_uncertainty`` then perturbs these). None: the same.
+    :param sensor_noise: ours, standard deviations of Gaussian noise on what controllers and the policy see,
+        a mapping over ``x, y`` (m), ``psi`` (rad), ``u, v`` (m/s), ``r`` (rad/s)
+        (:class:`envs.disturbances.SensorNoise`); the reward and ``info["state"]`` stay the true state and
+        ``info["measured_state"]`` is what was measured (None: off).
+    :param max_rudder_rate: ours, the rudder's rate limit in rad/s (None: off; 20 deg/s is ``0.349``).
+    :param thrust_time_constant: ours, a first-order lag of the thrust, in s (None: off). With either,
+        ``info["tau"]`` is the input the vehicle felt, which the reward charges (:class:`envs.disturbances.Actuators`).
     :param render_mode: ``"rgb_array"`` or ``"human"``.
 
     **Tracking observation** (``observation="tracking"``, ours; ``2 (1 + L) + 7`` values, L look-aheads,
@@ -131,6 +149,13 @@ class RemusTrackingEnv(gym.Env):
     integral_time: float | None = None
     random_families: tuple[str, ...] = RANDOM_FAMILIES
     _random_reference: bool = False
+    # disturbances (ours), off: also for envs pickled before they existed
+    current: OceanCurrent | None = None
+    coefficient_uncertainty: float = 0.0
+    sensor_noise: SensorNoise | None = None
+    _actuators: Actuators | None = None
+    _plant: RemusCoefficients | None = None
+    _current_state: tuple[float, ...] | None = None
 
     def __init__(
         self,
@@ -154,6 +179,12 @@ class RemusTrackingEnv(gym.Env):
         fine_scale: float | None = None,
         integral_time: float | None = None,
         random_families: tuple[str, ...] | list[str] = RANDOM_FAMILIES,
+        current: OceanCurrent | Mapping[str, Any] | float | None = None,
+        coefficient_uncertainty: float = 0.0,
+        plant_coefficients: RemusCoefficients | None = None,
+        sensor_noise: SensorNoise | Mapping[str, float] | None = None,
+        max_rudder_rate: float | None = None,
+        thrust_time_constant: float | None = None,
     ):
         super().__init__()
         self._init_kwargs = dict(
@@ -162,6 +193,8 @@ class RemusTrackingEnv(gym.Env):
             integrator=integrator, substeps=substeps, coefficients=coefficients, render_mode=render_mode,
             observation=observation, lookahead=lookahead, position_scale=position_scale, reward=reward,
             cost_scale=cost_scale, fine_scale=fine_scale, integral_time=integral_time, random_families=random_families,
+            current=current, coefficient_uncertainty=coefficient_uncertainty, plant_coefficients=plant_coefficients,
+            sensor_noise=sensor_noise, max_rudder_rate=max_rudder_rate, thrust_time_constant=thrust_time_constant,
         )  # fmt: skip
         self._check_formulation(observation, lookahead, position_scale, reward, cost_scale)
         self._check_precision_channels(fine_scale, integral_time)
@@ -202,7 +235,8 @@ class RemusTrackingEnv(gym.Env):
         )
         self._thrust_low, self._thrust_high, self._rudder_max = lo, hi, float(max_rudder)
         self._h = (float(self.H[0, 0]), float(self.H[0, 1]), float(self.H[1, 1]))
-        self._k_model = self.coefficients.scalar_constants
+        self._set_disturbances(current, coefficient_uncertainty, plant_coefficients, sensor_noise, max_rudder_rate,
+                               thrust_time_constant)  # fmt: skip
 
         task = self._resolve_task(trajectory, initial_state_ranges, position_bounds)
         self.trajectory_name = trajectory if isinstance(trajectory, str) else getattr(trajectory, "__name__", "custom")
@@ -223,6 +257,7 @@ class RemusTrackingEnv(gym.Env):
         self.observation_space = spaces.Box(-1.0, 1.0, shape=(n_obs,), dtype=np.float32)
 
         self._state: tuple[float, ...] = (0.0,) * 6
+        self._measured: tuple[float, ...] = self._state
         self._k = 0
         self._path: list[tuple[float, float]] = []
         self._fig = None
@@ -270,6 +305,19 @@ class RemusTrackingEnv(gym.Env):
         self.fine_scale = None if fine_scale is None else float(fine_scale)
         self.integral_time = None if integral_time is None else float(integral_time)
         self._integral = (0.0, 0.0)  # the error's exponential average, earth frame (integral_time)
+
+    def _set_disturbances(self, current, coefficient_uncertainty, plant_coefficients, sensor_noise, max_rudder_rate,
+                          thrust_time_constant) -> None:  # fmt: skip
+        self.current = OceanCurrent.from_option(current)
+        self.coefficient_uncertainty = check_uncertainty(coefficient_uncertainty)
+        if plant_coefficients is not None and not isinstance(plant_coefficients, RemusCoefficients):
+            raise ValueError(f"plant_coefficients must be None or a RemusCoefficients, got {plant_coefficients!r}")
+        self._plant = plant_coefficients if plant_coefficients is not None else self.coefficients
+        self.plant_coefficients = self._plant  # the vehicle's coefficients this episode (perturbed at reset)
+        self._k_model = self._plant.scalar_constants
+        self.sensor_noise = SensorNoise.from_option(sensor_noise)
+        actuators = Actuators(max_rudder_rate, thrust_time_constant, self.Ts)
+        self._actuators = actuators if actuators.active else None
 
     def _set_reference(self, reference: Trajectory) -> None:
         self.reference = reference
@@ -346,8 +394,17 @@ class RemusTrackingEnv(gym.Env):
 
     @property
     def state(self) -> np.ndarray:
-        """The raw current state ``[x, y, psi, u, v, r]`` (a copy)."""
+        """The raw current state ``[x, y, psi, u, v, r]`` (a copy): the truth, which the reward charges."""
         return np.array(self._state)
+
+    @property
+    def measured_state(self) -> np.ndarray:
+        """What controllers and the policy see of the state (a copy): :attr:`state` plus ``sensor_noise``."""
+        return np.array(self._measured)
+
+    def __setstate__(self, state: dict) -> None:  # an env pickled before sensor noise existed measured its state
+        self.__dict__.update(state)
+        self.__dict__.setdefault("_measured", self.__dict__.get("_state", (0.0,) * 6))
 
     def reference_position(self, t: float) -> np.ndarray:
         """The reference ``d(t)`` (for controllers that need it beyond the observation)."""
@@ -366,10 +423,10 @@ class RemusTrackingEnv(gym.Env):
         k = self._k
         if self.observation == "tracking":
             return self._tracking_observation(k)
-        return self.normalize_observation((*self._state, *self._ref_list[k], *self._ref_list[k + 1]))
+        return self.normalize_observation((*self._measured, *self._ref_list[k], *self._ref_list[k + 1]))
 
     def _tracking_observation(self, k: int) -> np.ndarray:
-        x, y, psi, u, v, r = self._state
+        x, y, psi, u, v, r = self._measured
         c, s = math.cos(psi), math.sin(psi)
 
         def body(ex: float, ey: float, scale: float) -> list[float]:  # R(psi)' [ex, ey] / scale
@@ -420,8 +477,9 @@ class RemusTrackingEnv(gym.Env):
         state[2] = wrap_angle(state[2])
         self._state = tuple(float(s) for s in state)
         self._k = 0
+        self._reset_disturbances()
         self._path = [(self._state[0], self._state[1])]
-        self._integral = (float(self._ref[0][0] - self._state[0]), float(self._ref[0][1] - self._state[1]))
+        self._integral = (float(self._ref[0][0] - self._measured[0]), float(self._ref[0][1] - self._measured[1]))
         error = np.array(self._state[:2]) - self._ref[0]
         info = {
             "t": 0.0,
@@ -435,6 +493,22 @@ class RemusTrackingEnv(gym.Env):
             self.render()
         return self._observation(), info
 
+    def _reset_disturbances(self) -> None:
+        """The episode's disturbances, drawn from ``self.np_random`` after the start (which they do not change)."""
+        if self.coefficient_uncertainty > 0:
+            self.plant_coefficients = perturb_coefficients(self._plant, self.coefficient_uncertainty, self.np_random)
+            self._k_model = self.plant_coefficients.scalar_constants
+        if self.current is not None:
+            mean_speed, mean_direction, speed, direction = self.current.draw(self.np_random)
+            self._current_state = (mean_speed, mean_direction, speed, direction)
+        if self._actuators is not None:
+            self._actuators.reset()
+        self._measure()
+
+    def _measure(self) -> None:
+        noise = self.sensor_noise
+        self._measured = self._state if noise is None else noise.measure(self._state, self.np_random)
+
     def step(self, action):
         action = np.asarray(action, dtype=np.float64).reshape(-1)
         if action.shape != (2,):
@@ -445,6 +519,8 @@ class RemusTrackingEnv(gym.Env):
         # sat(), eq. (4)
         thrust = min(max(thrust, self._thrust_low), self._thrust_high)
         rudder = min(max(rudder, -self._rudder_max), self._rudder_max)
+        if self._actuators is not None:  # rate limit, lag: what the vehicle feels
+            thrust, rudder = self._actuators.apply(thrust, rudder)
         k = self._k
         x, y, psi, u, v, r = self._state
         xd, yd = self._ref_list[k]
@@ -456,6 +532,12 @@ class RemusTrackingEnv(gym.Env):
         reward = paper_reward if self.reward_mode == "paper" else -math.log1p(self.cost_scale * (tracking_cost + effort_cost))
 
         new = integrate_unchecked(x, y, psi, u, v, r, thrust, rudder, self.Ts, self._k_model, self.integrator, self.substeps)
+        current = self._current_state
+        if current is not None:  # eq. (1) with the water's velocity added; u, v are relative to the water
+            vcx, vcy = OceanCurrent.velocity(current[2], current[3])
+            new = (new[0] + vcx * self.Ts, new[1] + vcy * self.Ts, *new[2:])
+            speed, direction = self.current.advance(current[:2], current[2], current[3], self.Ts, self.np_random)
+            self._current_state = (current[0], current[1], speed, direction)
         self._k = k + 1
         xd, yd = self._ref_list[k + 1]
         dx, dy = new[0] - xd, new[1] - yd
@@ -469,10 +551,11 @@ class RemusTrackingEnv(gym.Env):
         )
         if finite:  # a non-finite state is never shown: the last finite one stays
             self._state = (new[0], new[1], wrap_angle(new[2]), new[3], new[4], new[5])
+        self._measure()
         if self.integral_time is not None:
             a = self._integral_decay
             ix, iy = self._integral
-            self._integral = (a * ix + (1.0 - a) * (xd - self._state[0]), a * iy + (1.0 - a) * (yd - self._state[1]))
+            self._integral = (a * ix + (1.0 - a) * (xd - self._measured[0]), a * iy + (1.0 - a) * (yd - self._measured[1]))
         self._path.append((self._state[0], self._state[1]))
         state = np.array(self._state)
         info = {
@@ -489,6 +572,10 @@ class RemusTrackingEnv(gym.Env):
             "effort_cost": effort_cost,
             "diverged": diverged,
         }
+        if self.sensor_noise is not None:
+            info["measured_state"] = np.array(self._measured)
+        if current is not None:
+            info["current"] = np.array((vcx, vcy))
         truncated = self._k >= self.episode_steps and not diverged
         if self.render_mode == "human":
             self.render()

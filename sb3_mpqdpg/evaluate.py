@@ -8,10 +8,14 @@ SB3 model (``path.zip``, loaded as MPQDPG; ``ddpg:path.zip``, ``td3:path.zip``, 
 for the others; ``LABEL=path.zip`` names it in the table and figure). Episode i starts from ``reset(seed=SEED + i)`` (the paper's random starts), or from
 a fixed state with ``--start paper`` (eta = [16, -1, pi/3], phi = [1, 0.1, 0]) or
 ``--start x,y,psi,u,v,r``. ``--ts`` changes the control period (the episode stays 100 s long).
+``--scenario NAME`` evaluates under one of :data:`envs.scenarios.SCENARIOS` (a current, model uncertainty,
+sensor noise, actuator limits: the same starts, the controllers keep the nominal model);
+``python -m sb3_mpqdpg.robustness`` runs all of them into one table.
 
 A saved model runs on the env options it was trained with (its observation and training reward, e.g. the
-tracking formulation), read from beside it: ``<folder>/<env>/args.yml`` (rl_zoo3's and ``trained_agents/``'s
-layout) or ``config.json`` (an experiment run's folder); the classical controllers run on the plain env.
+tracking formulation; not the disturbances of a robust agent's training: the scenario sets those), read from
+beside it: ``<folder>/<env>/args.yml`` (rl_zoo3's and ``trained_agents/``'s layout) or ``config.json`` (an
+experiment run's folder); the classical controllers run on the plain env.
 Every total is eq. (15)'s, whatever the agent learned from, so all rows compare like with like.
 
 Prints, per controller: total reward (mean, std, best), RMS and max tracking error, control effort
@@ -32,6 +36,8 @@ import gymnasium as gym
 import numpy as np
 
 import sb3_mpqdpg  # noqa: F401  (registers the env ids)
+from envs.disturbances import DISTURBANCE_OPTIONS
+from envs.scenarios import SCENARIOS, scenario_kwargs
 from envs.trajectories import PAPER_FIXED_START
 from sb3_mpqdpg.algorithms import ALGORITHM_NAMES, algorithm_class
 from sb3_mpqdpg.callbacks import episode_metrics
@@ -75,12 +81,14 @@ def saved_env_kwargs(path: str | Path) -> dict[str, Any]:
 
 
 def env_kwargs_of(entry: str) -> dict[str, Any]:
-    """What ``gym.make`` needs besides the env id for a CONTROLLER: a saved model's own options, or none."""
+    """What ``gym.make`` needs besides the env id for a CONTROLLER: a saved model's own options (its formulation:
+    observation, reward; not the disturbances it may have been trained under, :data:`DISTURBANCE_OPTIONS`,
+    which a scenario sets), or none."""
     unlabelled = split_label(entry)[1]
     path = split_algo(unlabelled)[1]
     if unlabelled in CONTROLLERS or not (Path(path).exists() or Path(path + ".zip").exists()):
         return {}
-    return saved_env_kwargs(path)
+    return {k: v for k, v in saved_env_kwargs(path).items() if k not in DISTURBANCE_OPTIONS}
 
 
 def split_label(entry: str) -> tuple[str | None, str]:
@@ -95,6 +103,14 @@ def split_label(entry: str) -> tuple[str | None, str]:
     return (entry[: positions[0]], entry[positions[0] + 1 :]) if positions else (None, entry)
 
 
+def entry_name(entry: str) -> str:
+    """The name a CONTROLLER entry has in tables and figures: its LABEL, a controller's name, a model's file stem."""
+    label = split_label(entry)[0]
+    if label is not None:
+        return label
+    return entry if entry in CONTROLLERS else Path(entry.split(":")[-1]).stem
+
+
 def build(entry: str, env: gym.Env) -> tuple[str, Any]:
     label, path = split_label(entry)
     if label is not None:  # LABEL=[algo:]path.zip names a saved model in the tables and figures
@@ -106,7 +122,7 @@ def build(entry: str, env: gym.Env) -> tuple[str, Any]:
         if model.observation_space.shape != env.observation_space.shape:
             raise ValueError(f"{entry}: the model takes observations of shape {model.observation_space.shape}, the env "
                              f"gives {env.observation_space.shape}: save its env options beside it (args.yml)")  # fmt: skip
-        return Path(entry.split(":")[-1]).stem, model
+        return entry_name(entry), model
     raise ValueError(f"unknown controller {entry!r}: use one of {sorted(CONTROLLERS)} or a saved model path.zip")
 
 
@@ -124,26 +140,37 @@ def parse_start(text: str | None) -> dict | None:
     return {"eta": values[:3], "phi": values[3:]}
 
 
-def evaluate(entries: list[str], env_id: str, episodes: int, seed: int, start: dict | None = None,
-             ts: float | None = None, out: str | Path | None = "eval_output", plot: bool = True) -> dict[str, list[EpisodeRecord]]:  # fmt: skip
-    """Run every controller for ``episodes`` episodes on the same starts; print, save and plot."""
-    if episodes < 1:
-        raise ValueError(f"episodes must be >= 1, got {episodes}")
-    env_kwargs = {} if ts is None else {"Ts": ts, "episode_steps": round(100.0 / ts)}
+def run_controllers(entries: list[str], env_id: str, starts: list[tuple[int | None, dict | None]],
+                    env_kwargs: dict[str, Any] | None = None) -> dict[str, list[EpisodeRecord]]:  # fmt: skip
+    """Every CONTROLLER entry's episodes from ``starts``, each on ``env_id`` with its own saved options and
+    ``env_kwargs`` (a scenario's, a control period) on top, keyed by its name."""
     results: dict[str, list[EpisodeRecord]] = {}
     for entry in entries:
-        env = gym.make(env_id, **{**env_kwargs_of(entry), **env_kwargs})
+        env = gym.make(env_id, **{**env_kwargs_of(entry), **(env_kwargs or {})})
         name, controller = build(entry, env)
         if name in results:
             raise ValueError(f"two controllers are named {name!r}: give one a label, LABEL=path.zip")
-        results[name] = run_episodes(controller, env, [(seed + i, start) for i in range(episodes)])
+        results[name] = run_episodes(controller, env, starts)
+    return results
+
+
+def evaluate(entries: list[str], env_id: str, episodes: int, seed: int, start: dict | None = None,
+             ts: float | None = None, out: str | Path | None = "eval_output", plot: bool = True,
+             scenario: str = "nominal") -> dict[str, list[EpisodeRecord]]:  # fmt: skip
+    """Run every controller for ``episodes`` episodes on the same starts (under ``scenario``); print, save and plot."""
+    if episodes < 1:
+        raise ValueError(f"episodes must be >= 1, got {episodes}")
+    env_kwargs = {} if ts is None else {"Ts": ts, "episode_steps": round(100.0 / ts)}
+    env_kwargs.update(scenario_kwargs(scenario))
+    results = run_controllers(entries, env_id, [(seed + i, start) for i in range(episodes)], env_kwargs)
     space = gym.make(env_id, **env_kwargs).action_space
     low, high = space.low.astype(np.float64), space.high.astype(np.float64)
     rows = []
     header = (f"{'controller':14s} {'reward mean':>12s} {'std':>9s} {'best':>10s} {'RMS e (m)':>10s} {'max e (m)':>10s} "
               f"{'|thrust| N':>10s} {'|rudder| deg':>12s} {'sat. thrust':>11s} {'sat. rudder':>11s}")  # fmt: skip
     table = [f"# {env_id}, {episodes} episode(s), seed {seed}, start {'random' if start is None else start}"
-             + ("" if ts is None else f", Ts {ts} s"), header]  # fmt: skip
+             + ("" if ts is None else f", Ts {ts} s") + ("" if scenario == "nominal" else f", scenario {scenario}"),
+             header]  # fmt: skip
     for name, records in results.items():
         metrics = [episode_metrics(r.tracking_error, r.tau, low, high) for r in records]
         totals = np.array([r.total_reward for r in records])
@@ -183,12 +210,13 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--start", default="random", help="'random' (default), 'paper' or x,y,psi,u,v,r")
     parser.add_argument("--ts", type=float, default=None, help="control period in s (default: the env's 0.1)")
+    parser.add_argument("--scenario", default="nominal", help=f"one of {list(SCENARIOS)} (default: nominal)")
     parser.add_argument("--out", default="eval_output")
     parser.add_argument("--no-plot", action="store_true")
     args = parser.parse_args(argv)
     try:
         evaluate(args.controllers, args.env, args.episodes, args.seed, parse_start(args.start), args.ts, args.out,
-                 plot=not args.no_plot)  # fmt: skip
+                 plot=not args.no_plot, scenario=args.scenario)  # fmt: skip
     except ValueError as exc:
         parser.error(str(exc))
 

@@ -3,12 +3,13 @@
 A controller is built on the (single, not vectorised) RemusTracking env it will control. At each
 ``predict`` it reads, from ``env.unwrapped``:
 
-- ``state``: the raw state ``[x, y, psi, u, v, r]`` (the normalised observation is not used:
-  outside the normalisation box it is clipped);
+- ``measured_state``: the raw state ``[x, y, psi, u, v, r]`` as measured (the true state unless the env has
+  ``sensor_noise``; the normalised observation is not used: outside the normalisation box it is clipped);
 - ``time``: the time of that state;
 - ``reference_position(t)``: the reference at any time; its velocity and acceleration are
   central finite differences of it (:meth:`TrackingController.reference`);
-- ``Ts``, ``coefficients``, ``action_space`` (the saturation bounds) where a controller needs them.
+- ``Ts``, ``coefficients`` (the nominal model: with ``coefficient_uncertainty`` or ``plant_coefficients`` the
+  vehicle differs from it), ``action_space`` (the saturation bounds) where a controller needs them.
 
 A new episode is recognised by the env's time going back to 0, and resets the controller's
 internal state (integrators, adaptive weights).
@@ -70,7 +71,7 @@ class TrackingController:
         if self._last_time is None or t <= 0.0 or t < self._last_time:
             self.reset()
         self._last_time = t
-        action = np.clip(np.asarray(self.control(t, self.env.state), dtype=np.float64), self.low, self.high)
+        action = np.clip(np.asarray(self.control(t, self.env.measured_state), dtype=np.float64), self.low, self.high)
         action = action.astype(np.float32)
         if np.ndim(observation) == 2:
             action = action[None]
@@ -160,7 +161,7 @@ class BatchedController:
         d, vd, ad = (np.stack(parts) for parts in zip(*references, strict=True))
         if len(references) == 1:  # every env tracks the same reference
             d, vd, ad = (np.repeat(x, len(clones), axis=0) for x in (d, vd, ad))
-        states = np.stack([clone.env.state for clone in clones])
+        states = np.stack([clone.env.measured_state for clone in clones])
         actions = np.clip(self.controller.control_many(t, states, d, vd, ad), self.controller.low, self.controller.high)
         return actions.astype(np.float32)
 
