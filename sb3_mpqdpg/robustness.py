@@ -84,7 +84,8 @@ def run_suite(entries: list[str], env_id: str, scenarios: list[str] | None = Non
         have = {r["seed"] for r in rows if r["controller"] == name and r["scenario"] == scenario}
         return set(seeds) <= have
 
-    cells = [(e, n, s) for s in scenarios for e, n in zip(entries, names, strict=True) if not done(n, s)]
+    # entry after entry (a slow controller last on the command line leaves the others' rows complete first)
+    cells = [(e, n, s) for e, n in zip(entries, names, strict=True) for s in scenarios if not done(n, s)]
     bar = tqdm(cells, unit="cell", desc=f"robustness {env_id}")
     for entry, name, scenario in bar:
         bar.set_postfix_str(f"{name} / {scenario}")
