@@ -124,14 +124,17 @@ def export_agent(spec: Spec, out: str | Path, variant: str, trajectory: str, to:
 
 def _replay(cfg: RunConfig, path: Path) -> dict[str, float]:
     """Load the written agent back and run it once, deterministically, from the fixed start (a generalist trained
-    on random references: from ``reset(seed=0)``, its reference and start drawn from seed 0)."""
+    on random references: from ``reset(seed=0)``, its reference and start drawn from seed 0), on its formulation
+    without the disturbances it may have been trained under (the nominal task, as every agent's replay)."""
     import gymnasium as gym
 
+    from envs.disturbances import DISTURBANCE_OPTIONS
     from envs.trajectories import FIXED_STARTS
     from sb3_mpqdpg.rollout import run_episode
 
     agent = algorithm_class(cfg.algo).load(path, device="cpu")
-    record = run_episode(agent, gym.make(cfg.env_id, **run_env_kwargs(cfg)), seed=0, options=FIXED_STARTS.get(cfg.trajectory))
+    options = {k: v for k, v in run_env_kwargs(cfg).items() if k not in DISTURBANCE_OPTIONS}
+    record = run_episode(agent, gym.make(cfg.env_id, **options), seed=0, options=FIXED_STARTS.get(cfg.trajectory))
     return {key: round(float(value), 3) for key, value in record.summary().items()}
 
 
