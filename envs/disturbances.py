@@ -32,6 +32,9 @@ HYDRODYNAMIC_COEFFICIENTS = tuple(f.name for f in fields(RemusCoefficients) if f
 #: formulate it: an agent trained with them is evaluated without them unless a scenario asks for them.
 DISTURBANCE_OPTIONS = ("current", "coefficient_uncertainty", "plant_coefficients", "sensor_noise", "max_rudder_rate",
                        "thrust_time_constant")  # fmt: skip
+#: Those options, off: ``env.spawn(**NOMINAL)`` is the same task without its disturbances.
+NOMINAL = {"current": None, "coefficient_uncertainty": 0.0, "plant_coefficients": None, "sensor_noise": None,
+           "max_rudder_rate": None, "thrust_time_constant": None}  # fmt: skip
 #: The measured quantities, in the state's order, and their units.
 MEASURED = ("x", "y", "psi", "u", "v", "r")
 MEASURED_UNITS = ("m", "m", "rad", "m/s", "m/s", "rad/s")

@@ -255,3 +255,15 @@ def test_bad_disturbance_options_are_refused_by_name(kwargs, match):
 def test_an_unknown_scenario_is_refused_naming_the_scenarios():
     with pytest.raises(ValueError, match=r"unknown scenario 'storm'.*nominal"):
         scenario_kwargs("storm")
+
+
+def test_pidnn_is_tuned_on_the_nominal_task_whatever_the_scenario(monkeypatch):
+    from envs.controllers import pidnn
+
+    tuned_on = []
+    monkeypatch.setattr(pidnn, "_PSO_CACHE", {})
+    monkeypatch.setattr(pidnn, "_pso", lambda env: tuned_on.append(env) or np.zeros(6))
+    pidnn.pso_initial_weights(gym.make("RemusTracking-RT2-v0", **scenario_kwargs("combined")))
+    (env,) = tuned_on
+    assert env.current is None and env.sensor_noise is None and env.coefficient_uncertainty == 0.0
+    assert env._actuators is None and env.plant_coefficients == env.coefficients and env.trajectory_name == "RT2"

@@ -11,6 +11,7 @@ import gymnasium as gym
 import numpy as np
 
 from envs.remus import wrap_angle
+from envs.disturbances import NOMINAL
 from envs.controllers.base import TrackingController
 
 #: Appendix B: learning rates of the two groups of weights (input-hidden, hidden-output).
@@ -164,9 +165,10 @@ def _pso(env) -> np.ndarray:
 
 
 def pso_initial_weights(env) -> np.ndarray:
-    """PSO over the initial hidden-output weights on ``env`` (cached per task in this process)."""
+    """PSO over the initial hidden-output weights on ``env``'s nominal task (without its disturbances: the
+    controller is designed on the nominal model, as every other; cached per task in this process)."""
     e = env.unwrapped
     key = (e.trajectory_name, e.reference, e.Ts, e.episode_steps, e.coefficients, e._thrust_low, e._thrust_high, e._rudder_max)
     if key not in _PSO_CACHE:
-        _PSO_CACHE[key] = _pso(e)
+        _PSO_CACHE[key] = _pso(e.spawn(**NOMINAL))
     return _PSO_CACHE[key].copy()
