@@ -29,6 +29,10 @@ from experiment_helpers import REPO, read_rows, write_spec, write_training_total
             "name: x\nepisodes: 1\nseeds: [0]\ntrajectories: [RT1]\nbaseline: b\nvariants: {a: {algo: td3, conf: zoo_configs/td3.yml}}\n",
             "baseline",
         ),
+        (
+            "name: x\nepisodes: 1\nseeds: [0]\ntrajectories: [RT1]\nvariants: {a: {algo: td3, conf: zoo_configs/td3.yml, scenario: storm}}\n",
+            "unknown scenario 'storm'",
+        ),
     ],
 )
 def test_bad_specs(tmp_path, text, message):
@@ -157,3 +161,15 @@ def test_only_selects_runs_by_name(tmp_path):
     ]
     with pytest.raises(ValueError, match="matches none"):
         select_runs(spec, ["RT3/*"])
+
+
+def test_a_variants_scenario_gives_its_runs_the_scenarios_env_options_under_its_own(tmp_path):
+    from envs.scenarios import scenario_kwargs
+
+    path = tmp_path / "robust.yml"
+    path.write_text("name: r\nepisodes: 1\nseeds: [0]\ntrajectories: [RT1]\nenv_kwargs: {observation: tracking, max_rudder_rate: 1.0}\n"
+                    "variants: {a: {algo: td3, conf: zoo_configs/td3.yml, scenario: combined, env_kwargs: {thrust_time_constant: 2.0}}}\n")  # fmt: skip
+    (run,) = load_spec(path).runs()
+    assert run.env_kwargs == {**scenario_kwargs("combined"), "observation": "tracking", "thrust_time_constant": 2.0}
+    (robust,) = [r for r in load_spec(REPO / "experiments" / "robust.yml").runs() if r.trajectory == "RT1"]
+    assert robust.env_kwargs == {"observation": "tracking", "reward": "log", **scenario_kwargs("combined")}

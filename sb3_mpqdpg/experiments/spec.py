@@ -29,7 +29,9 @@ evaluations on trajectories it has not seen).
 A variant may also set ``seeds``, ``trajectories``, ``episodes`` (a variant whose curve needs longer
 to flatten; the report's windows are per row, so its R_av is over the last two-thirds of its own
 episodes; a mapping such as ``{RT1: 1500, RT2: 2000}`` gives each trajectory's row its own),
-``env_kwargs`` (merged over the spec's) and ``reward_scale``: the rewards the algorithm
+``env_kwargs`` (merged over the spec's), ``scenario`` (the env options of one of the robustness scenarios,
+:data:`envs.scenarios.SCENARIOS`, e.g. ``combined``: a robust agent trained under them; between the spec's
+``env_kwargs`` and the variant's) and ``reward_scale``: the rewards the algorithm
 learns from are multiplied by it, while every reported total reward stays in the paper's units (the
 scaling wraps the env outside SB3's ``Monitor``).
 
@@ -134,10 +136,18 @@ class Spec:
             for seed in [*seeds, *self.extra_seeds.get(row, [])]:
                 out.append(RunConfig(self.name, variant, v["algo"], self._conf(v["conf"]), dict(v.get("hyperparams", {})),
                                      trajectory, int(seed), self.row_episodes(variant, trajectory), self.checkpoint_every, self.eval_every,
-                                     self.eval_episodes, {**self.env_kwargs, **v.get("env_kwargs", {})},
+                                     self.eval_episodes, self.variant_env_kwargs(variant),
                                      float(v.get("reward_scale", 1.0)), self.snapshot_every, self.eval_seed,
                                      tuple(v.get("eval_trajectories", ()))))  # fmt: skip
         return out
+
+    def variant_env_kwargs(self, variant: str) -> dict[str, Any]:
+        """A variant's env options: the spec's, then its ``scenario``'s, then its own ``env_kwargs``."""
+        from envs.scenarios import scenario_kwargs
+
+        v = self.variants[variant]
+        scenario = scenario_kwargs(v["scenario"]) if "scenario" in v else {}
+        return {**self.env_kwargs, **scenario, **v.get("env_kwargs", {})}
 
     def row_episodes(self, variant: str, trajectory: str) -> int:
         """The episodes of a row: its variant's ``episodes`` (a number, or one per trajectory), else the spec's."""
@@ -229,9 +239,16 @@ def load_spec(path: str | Path) -> Spec:  # noqa: C901 (one check per key, each 
         if "conf" not in v:
             raise ValueError(f"spec {path}: variant {name!r} needs a zoo config ('conf')")
         unknown = set(v) - {"algo", "conf", "hyperparams", "trajectories", "seeds", "episodes", "env_kwargs", "reward_scale",
-                            "eval_trajectories"}  # fmt: skip
+                            "eval_trajectories", "scenario"}  # fmt: skip
         if unknown:
             raise ValueError(f"spec {path}: variant {name!r} has unknown keys {sorted(unknown)}")
+        if "scenario" in v:
+            from envs.scenarios import SCENARIOS
+
+            if v["scenario"] not in SCENARIOS:
+                raise ValueError(
+                    f"spec {path}: variant {name!r}: unknown scenario {v['scenario']!r}, use one of {list(SCENARIOS)}"
+                )
         for key in ("trajectories", "eval_trajectories"):
             names = v.get(key, [])
             if not isinstance(names, list) or any(t not in TRAJECTORIES for t in names):
