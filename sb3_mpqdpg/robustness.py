@@ -86,6 +86,13 @@ def run_suite(entries: list[str], env_id: str, scenarios: list[str] | None = Non
 
     # entry after entry (a slow controller last on the command line leaves the others' rows complete first)
     cells = [(e, n, s) for e, n in zip(entries, names, strict=True) for s in scenarios if not done(n, s)]
+
+    def publish() -> list[dict]:  # the table and figure of what is there, cells not yet run marked so
+        selected = [r for r in rows if r["controller"] in names and r["scenario"] in scenarios and r["seed"] in seeds]
+        write_table(selected, names, scenarios, env_id, out / "table.md", command)
+        plot_ratios(selected, names, scenarios, env_id, out / "robustness.png")
+        return selected
+
     bar = tqdm(cells, unit="cell", desc=f"robustness {env_id}")
     for entry, name, scenario in bar:
         bar.set_postfix_str(f"{name} / {scenario}")
@@ -95,26 +102,28 @@ def run_suite(entries: list[str], env_id: str, scenarios: list[str] | None = Non
                   "total_reward": rec.total_reward, "rms_error": rec.rms_error, "max_error": rec.max_error,
                   "diverged": rec.diverged} for i, (s, rec) in enumerate(zip(seeds, records, strict=True))]  # fmt: skip
         _write_rows(path, rows)
-    selected = [r for r in rows if r["controller"] in names and r["scenario"] in scenarios and r["seed"] in seeds]
-    write_table(selected, names, scenarios, env_id, out / "table.md", command)
-    plot_ratios(selected, names, scenarios, env_id, out / "robustness.png")
-    return selected
+        publish()
+    return publish()
 
 
-def cell_means(rows: list[dict], name: str, scenario: str) -> tuple[float, float, int]:
-    """Mean total reward, mean RMS error and the number of diverged episodes of one cell."""
+def cell_means(rows: list[dict], name: str, scenario: str) -> tuple[float, float, int] | None:
+    """Mean total reward, mean RMS error and the number of diverged episodes of one cell (None: not run)."""
     cell = [r for r in rows if r["controller"] == name and r["scenario"] == scenario]
+    if not cell:
+        return None
     return (float(np.mean([r["total_reward"] for r in cell])), float(np.mean([r["rms_error"] for r in cell])),
             sum(r["diverged"] for r in cell))  # fmt: skip
 
 
 def ratio(rows: list[dict], name: str, scenario: str) -> float:
-    """The cell's mean cost (minus its mean total reward) over the controller's own nominal mean cost."""
-    return cell_means(rows, name, scenario)[0] / cell_means(rows, name, "nominal")[0]
+    """The cell's mean cost (minus its mean total reward) over the controller's own nominal mean cost (NaN where
+    either is not run)."""
+    cell, nominal = cell_means(rows, name, scenario), cell_means(rows, name, "nominal")
+    return float("nan") if cell is None or nominal is None else cell[0] / nominal[0]
 
 
 def write_table(rows: list[dict], names: list[str], scenarios: list[str], env_id: str, path: Path, command: str) -> Path:
-    n = len({r["seed"] for r in rows})
+    n = len({r["seed"] for r in rows}) if rows else 0
     lines = [f"# Robustness on {env_id}: {n} seeded starts, deterministic policies", ""]
     if command:
         lines += ["Rebuilt by:", "", "```", command, "```", ""]
@@ -124,7 +133,11 @@ def write_table(rows: list[dict], names: list[str], scenarios: list[str], env_id
     for name in names:
         cells = []
         for scenario in scenarios:
-            total, rms, diverged = cell_means(rows, name, scenario)
+            means = cell_means(rows, name, scenario)
+            if means is None:
+                cells.append("not run")
+                continue
+            total, rms, diverged = means
             cells.append(f"{total:,.1f} ({rms:.2f} m)".replace(",", " ") + (f" d {diverged}" if diverged else ""))
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
     if "nominal" in scenarios:
@@ -133,7 +146,8 @@ def write_table(rows: list[dict], names: list[str], scenarios: list[str], env_id
                   "its nominal one; 1.00: unaffected).", "",
                   "| controller | " + " | ".join(others) + " |", "|---|" + "---:|" * len(others)]  # fmt: skip
         for name in names:
-            lines.append(f"| {name} | " + " | ".join(f"{ratio(rows, name, s):.2f}" for s in others) + " |")
+            ratios = [ratio(rows, name, s) for s in others]
+            lines.append(f"| {name} | " + " | ".join("not run" if np.isnan(q) else f"{q:.2f}" for q in ratios) + " |")
     lines += ["", "Scenarios (envs/scenarios.py):", ""] + [f"- `{s}`: {DESCRIPTIONS[s]}" for s in scenarios]
     path.write_text("\n".join(lines) + "\n")
     return path
@@ -149,6 +163,8 @@ def plot_ratios(rows: list[dict], names: list[str], scenarios: list[str], env_id
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    if not np.isfinite([ratio(rows, name, s) for name in names for s in others]).any():
+        return None  # no scenario cell beside its nominal one yet
     fig, ax = plt.subplots(figsize=(max(8.0, 1.3 * len(others) + 2), 4.5))
     width = 0.8 / len(names)
     x = np.arange(len(others))

@@ -25,6 +25,12 @@ def test_the_suite_tables_every_cell_and_resumes_without_running_a_cell_twice(tm
     assert (tmp_path / "robustness.png").stat().st_size > 10_000
     # a 0.5 m/s current costs LOS-PID (no integral action) more than still water
     assert robustness.ratio(rows, "los-pid", "current-0.5") > 1.5
+    # a cell not run yet (a suite stopped part way) is marked in the table, not left out
+    partial = [r for r in rows if not (r["controller"] == "rbf-nn" and r["scenario"] == "current-0.5")]
+    text = robustness.write_table(
+        partial, ["los-pid", "rbf-nn"], ["nominal", "current-0.5"], "X", tmp_path / "t.md", ""
+    ).read_text()
+    assert text.count("not run") == 2  # its mean and its ratio
 
     calls = []
 
