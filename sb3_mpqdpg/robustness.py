@@ -17,9 +17,11 @@ and ``robustness.png`` (those ratios as bars).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import csv
 import os
 import shlex
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -44,6 +46,23 @@ def read_rows(path: Path) -> list[dict]:
             row[key] = float(row[key])
         row["diverged"] = row["diverged"] == "True"
     return rows
+
+
+@contextlib.contextmanager
+def _locked(path: Path) -> Iterator[None]:
+    """An exclusive lock on ``path`` (a sibling ``.lock`` file) where the platform has ``fcntl``: two suites writing
+    the same folder (say, another controller's cells added while NMPC's run) each keep the other's rows."""
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - Windows
+        yield
+        return
+    with open(path.with_suffix(".lock"), "w") as handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
 
 
 def _write_rows(path: Path, rows: list[dict]) -> None:
@@ -97,12 +116,13 @@ def run_suite(entries: list[str], env_id: str, scenarios: list[str] | None = Non
     for entry, name, scenario in bar:
         bar.set_postfix_str(f"{name} / {scenario}")
         records = run_controllers([entry], env_id, [(s, None) for s in seeds], scenario_kwargs(scenario))[name]
-        rows = [r for r in rows if not (r["controller"] == name and r["scenario"] == scenario)]
-        rows += [{"controller": name, "entry": entry, "scenario": scenario, "episode": i, "seed": s,
-                  "total_reward": rec.total_reward, "rms_error": rec.rms_error, "max_error": rec.max_error,
-                  "diverged": rec.diverged} for i, (s, rec) in enumerate(zip(seeds, records, strict=True))]  # fmt: skip
-        _write_rows(path, rows)
-        publish()
+        with _locked(path):  # what is on disk now (another suite's cells too), with this cell's rows replaced
+            rows = [r for r in read_rows(path) if not (r["controller"] == name and r["scenario"] == scenario)]
+            rows += [{"controller": name, "entry": entry, "scenario": scenario, "episode": i, "seed": s,
+                      "total_reward": rec.total_reward, "rms_error": rec.rms_error, "max_error": rec.max_error,
+                      "diverged": rec.diverged} for i, (s, rec) in enumerate(zip(seeds, records, strict=True))]  # fmt: skip
+            _write_rows(path, rows)
+            publish()
     return publish()
 
 

@@ -74,3 +74,19 @@ def test_a_robust_agent_is_evaluated_without_the_disturbances_it_trained_under(t
                "current": {"speed": [0.0, 0.5]}, "max_rudder_rate": 0.3, "thrust_time_constant": 0.5}  # fmt: skip
     (tmp_path / "agent" / "args.yml").write_text(yaml.safe_dump({"env_kwargs": options}))
     assert env_kwargs_of(f"ddpg:{tmp_path / 'agent.zip'}") == {"observation": "tracking", "reward": "log"}
+
+
+def test_two_suites_writing_one_folder_keep_each_others_cells(tmp_path):
+    import multiprocessing
+
+    ctx = multiprocessing.get_context("spawn")
+    jobs = [ctx.Process(target=run_suite, args=([entry], "RemusTracking-RT1-v0", ["nominal", "rudder-rate-20"], 1, 0, tmp_path))
+            for entry in ("los-pid", "rbf-nn")]  # fmt: skip
+    for job in jobs:
+        job.start()
+    for job in jobs:
+        job.join()
+        assert job.exitcode == 0
+    rows = read_rows(tmp_path / "episodes.csv")
+    assert sorted((r["controller"], r["scenario"]) for r in rows) == [
+        ("los-pid", "nominal"), ("los-pid", "rudder-rate-20"), ("rbf-nn", "nominal"), ("rbf-nn", "rudder-rate-20")]  # fmt: skip
