@@ -645,7 +645,9 @@ def test_a_cluster_whose_cpus_are_busy_says_so_and_runs_once_one_is_free(tmp_pat
             time.sleep(seconds)
 
         busy = ray.remote(num_cpus=1)(hold).remote(8)  # other work holds the one CPU
-        time.sleep(3)
+        deadline = time.monotonic() + 60
+        while ray.available_resources().get("CPU", 0) > 0 and time.monotonic() < deadline:
+            time.sleep(0.1)  # until it holds it (on a loaded machine the task starts late)
         assert len(run_spec(spec, tmp_path / "out")) == 1
         ray.get(busy)
     finally:
