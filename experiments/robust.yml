@@ -1,9 +1,12 @@
-# A robust agent: the best learned configuration of experiments/tracking.yml (SB3's DDPG under the tracking
+# Robust agents: the best learned configuration of experiments/tracking.yml (SB3's DDPG under the tracking
 # formulation, zoo_configs/ddpg.yml) trained under the robustness suite's combined scenario (`scenario: combined`:
 # its env options, envs/scenarios.py, docs/environment.md), drawn anew at every reset: a 0.2 m/s current in a
-# random direction, slowly varying (Gauss-Markov, 60 s, 0.05 m/s and 10 deg standard deviations); every hydrodynamic coefficient scaled in
-# [0.8, 1.2]; the suite's sensor noise (0.5 m, 2 deg, 0.05 m/s, 1 deg/s); the rudder at 20 deg/s; a 0.5 s
+# random direction, slowly varying (Gauss-Markov, 60 s, 0.05 m/s and 10 deg standard deviations); every
+# hydrodynamic coefficient scaled in [0.8, 1.2]; the suite's sensor noise (0.5 m, 2 deg, 0.05 m/s, 1 deg/s); the rudder at 20 deg/s; a 0.5 s
 # thruster lag. Its periodic evaluations run under the same randomisation.
+# - ddpg-randomised: from scratch, 150 episodes.
+# - ddpg-finetuned: the published DDPG agents of the tracking formulation (trained_agents/ddpg/*_1, nominal)
+#   trained on under the same randomisation for 100 episodes (its weights; a new replay buffer and optimizer).
 # Evaluated beside every controller: python -m sb3_mpqdpg.robustness (docs/results.md, Robustness).
 name: robust
 episodes: 150
@@ -16,3 +19,5 @@ eval_seed: 0
 env_kwargs: {observation: tracking, reward: log}
 variants:
   ddpg-randomised: {algo: ddpg, conf: zoo_configs/ddpg.yml, scenario: combined}
+  ddpg-finetuned:
+    {algo: ddpg, conf: zoo_configs/ddpg.yml, scenario: combined, init_from: "trained_agents/ddpg/{env_id}_1/{env_id}.zip", episodes: 100}

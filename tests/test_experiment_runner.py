@@ -677,3 +677,24 @@ def test_a_cluster_whose_cpus_stay_busy_is_an_error_within_the_wait(tmp_path, mo
         ray.cancel(busy, force=True)
     finally:
         ray.shutdown()
+
+
+def test_a_run_with_init_from_starts_from_that_models_weights(tmp_path):
+    import torch as th
+    from stable_baselines3 import DDPG
+
+    published = "trained_agents/ddpg/{env_id}_1/{env_id}.zip"
+    path = tmp_path / "warm.yml"
+    path.write_text("name: warm\nepisodes: 1\nseeds: [0]\ntrajectories: [RT1]\ncheckpoint_every: 1\neval_every: 1\n"
+                    "eval_episodes: 1\nenv_kwargs: {episode_steps: 20, observation: tracking, reward: log}\nvariants:\n"
+                    f"  warm: {{algo: ddpg, conf: zoo_configs/ddpg.yml, init_from: '{published}', hyperparams: {{learning_starts: 1000}}}}\n")  # fmt: skip
+    spec = load_spec(path)
+    run_spec(spec, tmp_path / "out")
+    trained = DDPG.load(tmp_path / "out" / "RT1" / "warm" / "seed_0" / "model.zip", device="cpu")
+    source = DDPG.load(REPO / published.format(env_id="RemusTracking-RT1-v0"), device="cpu")
+    for a, b in zip(trained.policy.state_dict().values(), source.policy.state_dict().values(), strict=True):
+        assert th.equal(a, b)  # no gradient step yet (learning_starts): the published weights, as loaded
+    bad = tmp_path / "bad.yml"
+    bad.write_text(path.read_text().replace("ddpg/{env_id}_1", "ddpg/{env_id}_9"))
+    with pytest.raises(ValueError, match="init_from 'trained_agents/ddpg/RemusTracking-RT1-v0_9"):
+        load_spec(bad)

@@ -51,6 +51,8 @@ def recorded(cfg: RunConfig) -> dict:
     """The run's config as ``config.json`` keeps it: a zoo config inside the repository by its
     repository-relative path, so that every clone (and a run resumed in one) writes the same file."""
     data = asdict(cfg)
+    if data["init_from"] is None:  # as runs recorded it before the option existed
+        del data["init_from"]
     conf = Path(cfg.conf)
     if conf.is_relative_to(REPO_ROOT):
         data["conf"] = conf.relative_to(REPO_ROOT).as_posix()

@@ -29,10 +29,11 @@ evaluations on trajectories it has not seen).
 A variant may also set ``seeds``, ``trajectories``, ``episodes`` (a variant whose curve needs longer
 to flatten; the report's windows are per row, so its R_av is over the last two-thirds of its own
 episodes; a mapping such as ``{RT1: 1500, RT2: 2000}`` gives each trajectory's row its own),
-``env_kwargs`` (merged over the spec's), ``scenario`` (the env options of one of the robustness scenarios,
-:data:`envs.scenarios.SCENARIOS`, e.g. ``combined``: a robust agent trained under them; between the spec's
-``env_kwargs`` and the variant's) and ``reward_scale``: the rewards the algorithm
-learns from are multiplied by it, while every reported total reward stays in the paper's units (the
+``env_kwargs`` (merged over the spec's), ``init_from`` (a saved model, repository-relative, ``{env_id}`` and
+``{trajectory}`` filled in per row, whose weights the run starts from: fine-tuning a published agent),
+``scenario`` (the env options of one of the robustness scenarios, :data:`envs.scenarios.SCENARIOS`, e.g.
+``combined``: a robust agent trained under them; between the spec's ``env_kwargs`` and the variant's) and
+``reward_scale``: the rewards the algorithm learns from are multiplied by it, while every reported total reward stays in the paper's units (the
 scaling wraps the env outside SB3's ``Monitor``).
 
 A spec may instead name another with ``extends: publish.yml`` (a path from its own folder) and give
@@ -91,6 +92,8 @@ class RunConfig:
     eval_seed: int | None = None
     #: trajectories the run is also evaluated on, besides its own (``eval_<trajectory>.csv``): a generalist's
     eval_trajectories: tuple[str, ...] = ()
+    #: a saved model (repository-relative path) whose weights the run starts from instead of random ones
+    init_from: str | None = None
 
     @property
     def env_id(self) -> str:
@@ -138,8 +141,15 @@ class Spec:
                                      trajectory, int(seed), self.row_episodes(variant, trajectory), self.checkpoint_every, self.eval_every,
                                      self.eval_episodes, self.variant_env_kwargs(variant),
                                      float(v.get("reward_scale", 1.0)), self.snapshot_every, self.eval_seed,
-                                     tuple(v.get("eval_trajectories", ()))))  # fmt: skip
+                                     tuple(v.get("eval_trajectories", ())), self.init_from(variant, trajectory)))  # fmt: skip
         return out
+
+    def init_from(self, variant: str, trajectory: str) -> str | None:
+        """A variant's ``init_from`` for one trajectory (``{env_id}`` and ``{trajectory}`` filled in), or None."""
+        template = self.variants[variant].get("init_from")
+        if template is None:
+            return None
+        return str(template).format(trajectory=trajectory, env_id=f"RemusTracking-{trajectory}-v0")
 
     def variant_env_kwargs(self, variant: str) -> dict[str, Any]:
         """A variant's env options: the spec's, then its ``scenario``'s, then its own ``env_kwargs``."""
@@ -239,9 +249,13 @@ def load_spec(path: str | Path) -> Spec:  # noqa: C901 (one check per key, each 
         if "conf" not in v:
             raise ValueError(f"spec {path}: variant {name!r} needs a zoo config ('conf')")
         unknown = set(v) - {"algo", "conf", "hyperparams", "trajectories", "seeds", "episodes", "env_kwargs", "reward_scale",
-                            "eval_trajectories", "scenario"}  # fmt: skip
+                            "eval_trajectories", "scenario", "init_from"}  # fmt: skip
         if unknown:
             raise ValueError(f"spec {path}: variant {name!r} has unknown keys {sorted(unknown)}")
+        for t in v.get("trajectories", spec.trajectories) if "init_from" in v else ():
+            start = spec.init_from(name, t)
+            if not (REPO_ROOT / start).is_file():
+                raise ValueError(f"spec {path}: variant {name!r}: init_from {start!r} is not a saved model in the repository")
         if "scenario" in v:
             from envs.scenarios import SCENARIOS
 

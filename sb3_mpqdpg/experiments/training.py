@@ -53,7 +53,7 @@ from sb3_mpqdpg.experiments.folders import (
     snapshot_path,
     truncate_csv,
 )
-from sb3_mpqdpg.experiments.spec import RunConfig
+from sb3_mpqdpg.experiments.spec import REPO_ROOT, RunConfig
 
 
 class LivePolicy:
@@ -184,6 +184,8 @@ def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild:
         n_actions = int(np.prod(env.action_space.shape))
         params = load_hyperparams(cfg.conf, cfg.env_id, n_actions, copy.deepcopy(cfg.hyperparams))
         model = algo("MlpPolicy", env, seed=cfg.seed, device="cpu", tensorboard_log=str(folder / "tensorboard"), **params)
+        if cfg.init_from is not None:  # fine-tuning: a saved model's weights (its optimizers' moments restart)
+            model.set_parameters(str(REPO_ROOT / cfg.init_from), exact_match=True, device="cpu")
     eval_env = gym.make(cfg.env_id, **env_kwargs)
     # a generalist's other trajectories, on the same options and starts (eval_<trajectory>.csv)
     other_envs = {t: gym.make(f"RemusTracking-{t}-v0", **env_kwargs) for t in cfg.eval_trajectories}
