@@ -6,7 +6,9 @@
 # thruster lag. Its periodic evaluations run under the same randomisation.
 # - ddpg-randomised: from scratch, 150 episodes.
 # - ddpg-finetuned: the published DDPG agents of the tracking formulation (trained_agents/ddpg/*_1, nominal)
-#   trained on under the same randomisation for 100 episodes (its weights; a new replay buffer and optimizer).
+#   trained on under the same randomisation for 100 episodes (its weights; a new replay buffer and optimizer),
+#   gently: a learning rate of 1e-4, the first 10 episodes only filling the buffer, OU noise of 0.1. With the
+#   zoo config's 1e-3, 64 and 0.32 it lost its tracking at once (20 episodes: RMS 3.5 m where it started at 1.2 m).
 # Evaluated beside every controller: python -m sb3_mpqdpg.robustness (docs/results.md, Robustness).
 name: robust
 episodes: 150
@@ -20,4 +22,9 @@ env_kwargs: {observation: tracking, reward: log}
 variants:
   ddpg-randomised: {algo: ddpg, conf: zoo_configs/ddpg.yml, scenario: combined}
   ddpg-finetuned:
-    {algo: ddpg, conf: zoo_configs/ddpg.yml, scenario: combined, init_from: "trained_agents/ddpg/{env_id}_1/{env_id}.zip", episodes: 100}
+    algo: ddpg
+    conf: zoo_configs/ddpg.yml
+    scenario: combined
+    init_from: "trained_agents/ddpg/{env_id}_1/{env_id}.zip"
+    episodes: 100
+    hyperparams: {learning_rate: 0.0001, learning_starts: 10000, noise_std: 0.1}
