@@ -185,7 +185,7 @@ def plot_ratios(rows: list[dict], names: list[str], scenarios: list[str], env_id
 
     if not np.isfinite([ratio(rows, name, s) for name in names for s in others]).any():
         return None  # no scenario cell beside its nominal one yet
-    fig, ax = plt.subplots(figsize=(max(8.0, 1.3 * len(others) + 2), 4.5))
+    fig, ax = plt.subplots(figsize=(max(8.0, 1.3 * len(others) + 2) + 2.5, 4.5))
     width = 0.8 / len(names)
     x = np.arange(len(others))
     for i, (name, (color, _)) in enumerate(zip(names, line_styles(len(names)), strict=True)):
@@ -196,7 +196,7 @@ def plot_ratios(rows: list[dict], names: list[str], scenarios: list[str], env_id
     ax.set_ylabel("cost / own nominal cost")
     ax.set_title(f"{env_id}: cost under each scenario relative to the nominal one")
     ax.grid(axis="y", alpha=0.3, which="both")
-    ax.legend(fontsize=8, ncol=min(4, len(names)))
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)  # beside the bars, not on them
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
