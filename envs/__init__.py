@@ -7,8 +7,10 @@ Importing this package registers ``RemusTracking-v0`` (keyword ``trajectory``, d
 
 from gymnasium.envs.registration import register, registry
 
+from envs.disturbances import OceanCurrent, SensorNoise, perturb_coefficients
 from envs.remus import MAX_RUDDER, MAX_THRUST, RemusCoefficients, integrate, saturate, state_derivative
 from envs.remus_tracking import RemusTrackingEnv
+from envs.scenarios import SCENARIOS, scenario_kwargs
 from envs.trajectories import (
     FIXED_STARTS,
     PAPER_FIXED_START,
@@ -41,14 +43,19 @@ __all__ = [
     "PAPER_FIXED_START",
     "PAPER_TASKS",
     "RANDOM_FAMILIES",
+    "SCENARIOS",
     "InitialStateRanges",
+    "OceanCurrent",
     "RandomReference",
     "RemusCoefficients",
     "RemusTrackingEnv",
+    "SensorNoise",
     "draw_reference",
     "integrate",
+    "perturb_coefficients",
     "rt1",
     "rt2",
     "saturate",
+    "scenario_kwargs",
     "state_derivative",
 ]
