@@ -11,7 +11,8 @@ a saved model runs on the env options it was trained with, the scenario's on top
 Writes, in OUT: ``episodes.csv`` (one row per controller, scenario and episode, written after every cell, so a
 run that stops resumes where it was: cells already there are not run again), ``table.md`` (mean total reward in
 eq. (15)'s units and RMS tracking error per cell; each cell's cost relative to the controller's own nominal cost)
-and ``robustness.png`` (those ratios as bars).
+and ``robustness.png`` (those ratios as bars). ``--table-only`` writes those two from the cells already in
+``episodes.csv`` (the others marked "not run") without running any.
 """
 
 from __future__ import annotations
@@ -75,8 +76,9 @@ def _write_rows(path: Path, rows: list[dict]) -> None:
 
 
 def run_suite(entries: list[str], env_id: str, scenarios: list[str] | None = None, episodes: int = 20, seed: int = 0,
-              out: str | Path = "robustness_output", command: str = "") -> list[dict]:  # fmt: skip
-    """Evaluate every entry under every scenario into ``out``; returns every episode's row (see the module)."""
+              out: str | Path = "robustness_output", command: str = "", run: bool = True) -> list[dict]:  # fmt: skip
+    """Evaluate every entry under every scenario into ``out``; returns every episode's row (see the module).
+    ``run=False`` writes the table and figure from the cells already there (the others marked not run)."""
     from tqdm import tqdm
 
     scenarios = list(SCENARIOS) if scenarios is None else list(scenarios)
@@ -104,7 +106,7 @@ def run_suite(entries: list[str], env_id: str, scenarios: list[str] | None = Non
         return set(seeds) <= have
 
     # entry after entry (a slow controller last on the command line leaves the others' rows complete first)
-    cells = [(e, n, s) for e, n in zip(entries, names, strict=True) for s in scenarios if not done(n, s)]
+    cells = [(e, n, s) for e, n in zip(entries, names, strict=True) for s in scenarios if run and not done(n, s)]
 
     def publish() -> list[dict]:  # the table and figure of what is there, cells not yet run marked so
         selected = [r for r in rows if r["controller"] in names and r["scenario"] in scenarios and r["seed"] in seeds]
@@ -211,12 +213,13 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--episodes", type=int, default=20)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--out", default="robustness_output")
+    parser.add_argument("--table-only", action="store_true", help="write the table and figure from the cells already run")
     args = parser.parse_args(argv)
     scenarios = ["--scenarios", *args.scenarios] if args.scenarios else []
     options = [*scenarios, "--episodes", str(args.episodes), "--seed", str(args.seed), "--out", args.out]
     command = "python -m sb3_mpqdpg.robustness " + shlex.join([*args.controllers, "--env", args.env, *options])
     try:
-        run_suite(args.controllers, args.env, args.scenarios, args.episodes, args.seed, args.out, command)
+        run_suite(args.controllers, args.env, args.scenarios, args.episodes, args.seed, args.out, command, not args.table_only)
     except ValueError as exc:
         parser.error(str(exc))
     print(Path(args.out, "table.md").read_text(), end="")

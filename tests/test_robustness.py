@@ -43,6 +43,14 @@ def test_the_suite_tables_every_cell_and_resumes_without_running_a_cell_twice(tm
     again = run_suite(["los-pid", "rbf-nn"], "RemusTracking-RT1-v0", ["nominal", "current-0.5"], episodes=2, seed=0,
                       out=tmp_path)  # fmt: skip
     assert calls == [] and again == rows
+    # the table alone, from what is there: a scenario not run is marked, and nothing runs
+    (tmp_path / "table.md").unlink()
+    run_suite(["los-pid"], "RemusTracking-RT1-v0", ["nominal", "sensor-noise"], episodes=2, out=tmp_path, run=False)
+    assert (
+        calls == []
+        and "| los-pid | -" in (tmp_path / "table.md").read_text()
+        and "not run" in (tmp_path / "table.md").read_text()
+    )
     # a new scenario runs only its own cells, and the file keeps the earlier ones
     run_suite(["los-pid", "rbf-nn"], "RemusTracking-RT1-v0", ["nominal", "current-0.5", "rudder-rate-20"], episodes=2,
               seed=0, out=tmp_path)  # fmt: skip
