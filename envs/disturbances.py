@@ -29,15 +29,20 @@ CURRENT_MODELS = ("constant", "gauss-markov")
 #: The coefficients of Appendix A that model the water (all but the rigid body's m, xg and Izz).
 HYDRODYNAMIC_COEFFICIENTS = tuple(f.name for f in fields(RemusCoefficients) if f.name[0] in "XYN")
 #: The env options (:class:`envs.remus_tracking.RemusTrackingEnv` keywords) that disturb the task rather than
-#: formulate it: an agent trained with them is evaluated without them unless a scenario asks for them.
-DISTURBANCE_OPTIONS = ("current", "coefficient_uncertainty", "plant_coefficients", "sensor_noise", "max_rudder_rate",
-                       "thrust_time_constant")  # fmt: skip
-#: Those options, off: ``env.spawn(**NOMINAL)`` is the same task without its disturbances.
+#: formulate it, each off: ``env.spawn(**NOMINAL)`` is the same task without its disturbances.
 NOMINAL = {"current": None, "coefficient_uncertainty": 0.0, "plant_coefficients": None, "sensor_noise": None,
            "max_rudder_rate": None, "thrust_time_constant": None}  # fmt: skip
+#: Their names: an agent trained with them is evaluated without them unless a scenario asks for them.
+DISTURBANCE_OPTIONS = tuple(NOMINAL)
 #: The measured quantities, in the state's order, and their units.
 MEASURED = ("x", "y", "psi", "u", "v", "r")
 MEASURED_UNITS = ("m", "m", "rad", "m/s", "m/s", "rad/s")
+
+
+def without_disturbances(env_kwargs: Mapping) -> dict:
+    """``env_kwargs`` less its :data:`DISTURBANCE_OPTIONS`: the formulation an agent was trained on, without
+    the disturbances it was trained under."""
+    return {key: value for key, value in env_kwargs.items() if key not in DISTURBANCE_OPTIONS}
 
 
 def _non_negative(name: str, value: float) -> float:

@@ -36,7 +36,7 @@ import gymnasium as gym
 import numpy as np
 
 import sb3_mpqdpg  # noqa: F401  (registers the env ids)
-from envs.disturbances import DISTURBANCE_OPTIONS
+from envs.disturbances import without_disturbances
 from envs.scenarios import SCENARIOS, scenario_kwargs
 from envs.trajectories import PAPER_FIXED_START
 from sb3_mpqdpg.algorithms import ALGORITHM_NAMES, algorithm_class
@@ -82,13 +82,12 @@ def saved_env_kwargs(path: str | Path) -> dict[str, Any]:
 
 def env_kwargs_of(entry: str) -> dict[str, Any]:
     """What ``gym.make`` needs besides the env id for a CONTROLLER: a saved model's own options (its formulation:
-    observation, reward; not the disturbances it may have been trained under, :data:`DISTURBANCE_OPTIONS`,
-    which a scenario sets), or none."""
+    observation, reward; not the disturbances it may have been trained under, which a scenario sets), or none."""
     unlabelled = split_label(entry)[1]
     path = split_algo(unlabelled)[1]
     if unlabelled in CONTROLLERS or not (Path(path).exists() or Path(path + ".zip").exists()):
         return {}
-    return {k: v for k, v in saved_env_kwargs(path).items() if k not in DISTURBANCE_OPTIONS}
+    return without_disturbances(saved_env_kwargs(path))
 
 
 def split_label(entry: str) -> tuple[str | None, str]:

@@ -128,13 +128,17 @@ def _replay(cfg: RunConfig, path: Path) -> dict[str, float]:
     without the disturbances it may have been trained under (the nominal task, as every agent's replay)."""
     import gymnasium as gym
 
-    from envs.disturbances import DISTURBANCE_OPTIONS
+    from envs.disturbances import without_disturbances
     from envs.trajectories import FIXED_STARTS
     from sb3_mpqdpg.rollout import run_episode
 
     agent = algorithm_class(cfg.algo).load(path, device="cpu")
-    options = {k: v for k, v in run_env_kwargs(cfg).items() if k not in DISTURBANCE_OPTIONS}
-    record = run_episode(agent, gym.make(cfg.env_id, **options), seed=0, options=FIXED_STARTS.get(cfg.trajectory))
+    record = run_episode(
+        agent,
+        gym.make(cfg.env_id, **without_disturbances(run_env_kwargs(cfg))),
+        seed=0,
+        options=FIXED_STARTS.get(cfg.trajectory),
+    )
     return {key: round(float(value), 3) for key, value in record.summary().items()}
 
 

@@ -19,7 +19,7 @@ import numpy as np
 
 from sb3_mpqdpg.experiments.tables import read_run_eval
 from sb3_mpqdpg.experiments.folders import LIVE_EVAL_FILE
-from sb3_mpqdpg.experiments.spec import REPO_ROOT, Spec
+from sb3_mpqdpg.experiments.spec import REPO_ROOT, Spec, repo_relative
 
 CONTROLLERS_FOLDER = REPO_ROOT / "docs" / "results"
 GOAL_WINDOW = (100, 150)
@@ -158,9 +158,7 @@ def goal_report(spec: Spec, out: Path, figures_folder: Path | None = None, windo
     if spec.eval_seed != 0 or spec.eval_episodes != 20:
         raise ValueError(f"spec {spec.name!r}: the goal compares with the controllers' 20 starts; it needs eval_seed: 0 "
                          f"and eval_episodes: 20 (has {spec.eval_seed!r} and {spec.eval_episodes})")  # fmt: skip
-    shown = spec.name if spec.path is None else Path(spec.path)
-    if isinstance(shown, Path):  # the spec as a command run from the repository names it
-        shown = (shown.resolve().relative_to(REPO_ROOT) if shown.resolve().is_relative_to(REPO_ROOT) else shown).as_posix()
+    shown = spec.name if spec.path is None else repo_relative(spec.path)  # as a command run from the repository names it
     lines = [f"# {spec.name}: the deterministic policy on the controllers' 20 starts against LOS-PID and NMPC", "",
              f"`python -m sb3_mpqdpg.experiments goal {shown}`: each run's "
              f"evaluations (mean total reward, eq. (15), over reset(seed=0..19)); the goal holds when the median of "

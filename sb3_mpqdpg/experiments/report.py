@@ -7,7 +7,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from sb3_mpqdpg.experiments.figures import figures
-from sb3_mpqdpg.experiments.spec import Spec
+from sb3_mpqdpg.experiments.spec import Spec, repo_relative
 from sb3_mpqdpg.experiments.tables import flattening_table, markdown_table, progress_table, runs_table, seeds_table
 
 
@@ -19,16 +19,7 @@ def report(spec: Spec, out: Path, figures_folder: Path | None = None) -> str:
     text += "\n" + seeds_table(spec, out)
     text += "\n" + runs_table(spec, out)
     paths = figures(spec, out, figures_folder or (out / "figures"))
-    text += "\nFigures:\n\n" + "\n".join(f"- {_shown(p)}" for p in paths) + "\n"
+    text += "\nFigures:\n\n" + "\n".join(f"- {repo_relative(p)}" for p in paths) + "\n"
     out.mkdir(parents=True, exist_ok=True)  # a spec none of whose runs has started
     (out / "report.md").write_text(text)
     return text
-
-
-def _shown(path: Path) -> str:
-    """A figure's path as the repository names it (relative to its root where it lies inside)."""
-    from sb3_mpqdpg.experiments.spec import REPO_ROOT
-
-    path = Path(path)
-    resolved = path.resolve()
-    return (resolved.relative_to(REPO_ROOT) if resolved.is_relative_to(REPO_ROOT) else path).as_posix()

@@ -71,6 +71,12 @@ ALGOS = ALGORITHM_NAMES
 TRAJECTORIES = ("RT1", "RT2", "Random")
 
 
+def repo_relative(path: str | Path) -> str:
+    """``path`` as the repository names it: relative to its root where it lies inside, else as given."""
+    resolved = Path(path).resolve()
+    return (resolved.relative_to(REPO_ROOT) if resolved.is_relative_to(REPO_ROOT) else Path(path)).as_posix()
+
+
 @dataclass(frozen=True)
 class RunConfig:
     """One training run: a variant on a trajectory with a seed."""
@@ -257,12 +263,12 @@ def load_spec(path: str | Path) -> Spec:  # noqa: C901 (one check per key, each 
             if not (REPO_ROOT / start).is_file():
                 raise ValueError(f"spec {path}: variant {name!r}: init_from {start!r} is not a saved model in the repository")
         if "scenario" in v:
-            from envs.scenarios import SCENARIOS
+            from envs.scenarios import scenario_kwargs
 
-            if v["scenario"] not in SCENARIOS:
-                raise ValueError(
-                    f"spec {path}: variant {name!r}: unknown scenario {v['scenario']!r}, use one of {list(SCENARIOS)}"
-                )
+            try:
+                scenario_kwargs(v["scenario"])
+            except ValueError as exc:
+                raise ValueError(f"spec {path}: variant {name!r}: {exc}") from None
         for key in ("trajectories", "eval_trajectories"):
             names = v.get(key, [])
             if not isinstance(names, list) or any(t not in TRAJECTORIES for t in names):
