@@ -27,6 +27,10 @@
 # - fine0.5-avg1e-4: the two together; stopped at 100 episodes on seed 1, whose live actors (fine0.5's
 #   training) had not come below -1.6e4 by then.
 # The chosen configuration, avg1e-4, runs on RT2 and on a third seed.
+# Levers over avg1e-4, against the gap it leaves (a steady 0.3 m offset, evaluations that still swing):
+# - avg1e-4-l2e-3: the critics' L2 at 1e-3 instead of the paper's 1e-2 (SB3's DDPG, with none, comes closer
+#   on RT1); a weight penalty that strong flattens the critics' action gradient near the path.
+# - avg1e-4-ou0.16: ou0.16's halved noise over avg1e-4.
 # The comparison under the same formulation (env options), RT1 and RT2, three seeds each:
 # - td3, ddpg: SB3's own TD3 and DDPG as they are (zoo_configs/td3.yml, ddpg.yml: the paper's networks,
 #   noise, buffer and batch, SB3's learning rate 1e-3 for actor and critic, target networks).
@@ -55,6 +59,10 @@ variants:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n2-fine0.5-avg1e-4:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001}, env_kwargs: {fine_scale: 0.5}}
+  mpqdpg-n2-avg1e-4-l2e-3:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, critic_weight_decay: 0.001}}
+  mpqdpg-n2-avg1e-4-ou0.16:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, noise_std: 0.16}}
   td3: {algo: td3, conf: zoo_configs/td3.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   ddpg: {algo: ddpg, conf: zoo_configs/ddpg.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n4-avg1e-4:
