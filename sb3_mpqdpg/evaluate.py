@@ -20,7 +20,9 @@ Every total is eq. (15)'s, whatever the agent learned from, so all rows compare 
 
 Prints, per controller: total reward (mean, std, best), RMS and max tracking error, control effort
 (mean |thrust|, mean |rudder|) and the time spent in saturation; writes that table to ``OUT/table.txt``,
-``OUT/summary.csv`` (one row per episode) and ``OUT/<env>.png``, the paper-style figure of every controller's first
+``OUT/summary.csv`` (one row per episode, with eq. (15)'s tracking and effort parts of the cost and the error once
+the start's transient is over: its RMS, the mean lag behind the reference point and the mean cross-track offset;
+:meth:`sb3_mpqdpg.rollout.EpisodeRecord.settled`) and ``OUT/<env>.png``, the paper-style figure of every controller's first
 episode in one set of panels (as Figs. 9-12).
 """
 
@@ -175,6 +177,7 @@ def evaluate(entries: list[str], env_id: str, episodes: int, seed: int, start: d
         totals = np.array([r.total_reward for r in records])
         for i, (r, m) in enumerate(zip(records, metrics, strict=True)):
             rows.append({"controller": name, "episode": i, "seed": seed + i, "total_reward": r.total_reward, **m,
+                         "tracking_cost": r.tracking_cost, "effort_cost": r.effort_cost, **r.settled(),
                          "diverged": r.diverged})  # fmt: skip
         mean = {k: float(np.mean([m[k] for m in metrics])) for k in metrics[0]}
         table.append(f"{name:14s} {totals.mean():12.1f} {totals.std():9.1f} {totals.max():10.1f} {mean['rms_error']:10.3f} "

@@ -7,12 +7,17 @@ module composes the env and a controller; it is not part of the algorithm.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
+
+#: When the start's transient counts as over for :meth:`EpisodeRecord.settled` (s; ours): on RT1 every classical
+#: controller and published agent is within 0.75 m of its reference from 10 s on, from each of the 20 random starts.
+SETTLING_TIME = 20.0
 
 
 @dataclass
@@ -47,8 +52,36 @@ class EpisodeRecord:
     def max_error(self) -> float:
         return float(self.error_norm.max())
 
+    @property
+    def tracking_cost(self) -> float:
+        """Eq. (15)'s tracking term over the episode, sum_k e_k' e_k (m^2)."""
+        return float(np.sum(self.error_norm**2))
+
+    @property
+    def effort_cost(self) -> float:
+        """Eq. (15)'s effort term over the episode, sum_k tau_k' H tau_k: the total cost less its tracking part."""
+        return -self.total_reward - self.tracking_cost
+
+    def settled(self, after: float = SETTLING_TIME) -> dict[str, float]:
+        """The error once the start's transient is over (steps with t_k >= ``after`` s), in the reference's
+        direction of travel: ``settled_rms_error`` (m), ``lag`` (the mean along-track error, positive when the
+        vehicle is behind its reference point) and ``offset`` (the mean cross-track error, positive to the
+        left of the direction of travel). NaN where the episode ended before ``after``."""
+        keep = self.t[:-1] >= after
+        if not keep.any():
+            return {"settled_rms_error": math.nan, "lag": math.nan, "offset": math.nan}
+        travel = np.diff(self.reference, axis=0)[keep]  # [K', 2]
+        travel /= np.maximum(np.linalg.norm(travel, axis=1, keepdims=True), 1e-12)
+        error = self.tracking_error[keep]  # p - p_d
+        return {
+            "settled_rms_error": float(np.sqrt(np.mean(np.sum(error**2, axis=1)))),
+            "lag": float(-np.mean(np.sum(error * travel, axis=1))),
+            "offset": float(np.mean(travel[:, 0] * error[:, 1] - travel[:, 1] * error[:, 0])),
+        }
+
     def summary(self) -> dict[str, float]:
-        return {"total_reward": self.total_reward, "rms_error": self.rms_error, "max_error": self.max_error}
+        return {"total_reward": self.total_reward, "rms_error": self.rms_error, "max_error": self.max_error,
+                "tracking_cost": self.tracking_cost, "effort_cost": self.effort_cost, **self.settled()}  # fmt: skip
 
 
 class _Recorder:

@@ -103,6 +103,45 @@ def test_episode_totals_stay_in_paper_units_whatever_the_training_reward():
     assert tracking.observations.shape == (300, 19)
 
 
+def test_an_episode_splits_its_cost_and_measures_its_error_once_settled():
+    from sb3_mpqdpg.rollout import EpisodeRecord
+
+    # a straight reference along +y at 1 m/s; the vehicle 0.1 m behind it and 0.2 m to its left (-x) throughout
+    t = np.arange(11) * 5.0
+    reference = np.stack([np.zeros(11), t], axis=1)
+    # after 3 m to the right in the first 20 s (the start's transient)
+    error = np.array([[3.0, 0.0]] * 4 + [[-0.2, -0.1]] * 6)  # p - p_d
+    state = np.zeros((11, 6))
+    state[:, :2] = reference + np.vstack([error, error[-1]])
+    costs = np.sum(error**2, axis=1)
+    record = EpisodeRecord(t, state, reference, error, np.zeros((10, 2)), -(costs + 0.5), diverged=False)
+    assert record.tracking_cost == pytest.approx(4 * 9.0 + 6 * 0.05, rel=1e-12)
+    assert record.effort_cost == pytest.approx(10 * 0.5, rel=1e-12)
+    settled = record.settled(after=20.0)
+    assert settled == pytest.approx({"settled_rms_error": math.sqrt(0.05), "lag": 0.1, "offset": 0.2}, rel=1e-12)
+    assert record.settled(after=0.0)["offset"] == pytest.approx((4 * -3.0 + 6 * 0.2) / 10, rel=1e-12)
+    assert all(math.isnan(v) for v in record.settled(after=50.0).values())  # ended before it settled
+    assert record.summary()["lag"] == pytest.approx(0.1)
+    # an episode's parts add up to eq. (15)'s total, as the env's info reports them step by step
+    env = RemusTrackingEnv("RT1", episode_steps=200)
+    env.reset(seed=3)
+    tracking = effort = 0.0
+    for action in _actions(200, seed=4):
+        *_, info = env.step(action)
+        tracking, effort = tracking + info["tracking_cost"], effort + info["effort_cost"]
+
+    class Replay:
+        def __init__(self):
+            self.actions = iter(_actions(200, seed=4))
+
+        def predict(self, obs, deterministic=True):
+            return next(self.actions), None
+
+    record = run_episode(Replay(), RemusTrackingEnv("RT1", episode_steps=200), seed=3)
+    assert record.tracking_cost == pytest.approx(tracking, rel=1e-9)
+    assert record.effort_cost == pytest.approx(effort, rel=1e-9)
+
+
 def test_rt2_reference_velocity_feeds_forward():
     env = RemusTrackingEnv("RT2", observation="tracking")
     obs, _ = env.reset(options={"eta": [-40.0, 0.0, 0.0], "phi": [1.0, 0.0, 0.0]})  # heading +x
