@@ -30,7 +30,11 @@
 # Levers over avg1e-4, against the gap it leaves (a steady 0.3 m offset, evaluations that still swing):
 # - avg1e-4-l2e-3: the critics' L2 at 1e-3 instead of the paper's 1e-2 (SB3's DDPG, with none, comes closer
 #   on RT1); a weight penalty that strong flattens the critics' action gradient near the path.
-# - avg1e-4-ou0.16: ou0.16's halved noise over avg1e-4.
+# - avg1e-4-ou0.16: ou0.16's halved noise over avg1e-4; stopped at 125 episodes on seed 0, not learned by then.
+# - avg1e-4-anneal: the paper's noise for 50 episodes, then scaled down linearly to a quarter by episode 100
+#   (noise_anneal, ours). The published agent's cost is in the settled phase: after 20 s its RMS error on RT1's
+#   20 starts is 0.20 m (LOS-PID 0.07, DDPG 0.11) while it beats LOS-PID on the transient; with the paper's
+#   noise all through, the buffer holds few transitions from that close to the path.
 # The comparison under the same formulation (env options), RT1 and RT2, three seeds each:
 # - td3, ddpg: SB3's own TD3 and DDPG as they are (zoo_configs/td3.yml, ddpg.yml: the paper's networks,
 #   noise, buffer and batch, SB3's learning rate 1e-3 for actor and critic, target networks).
@@ -63,6 +67,8 @@ variants:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, critic_weight_decay: 0.001}}
   mpqdpg-n2-avg1e-4-ou0.16:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, noise_std: 0.16}}
+  mpqdpg-n2-avg1e-4-anneal:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, noise_anneal: {start: 50000, end: 100000, final_scale: 0.25}}}
   td3: {algo: td3, conf: zoo_configs/td3.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   ddpg: {algo: ddpg, conf: zoo_configs/ddpg.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n4-avg1e-4:

@@ -15,6 +15,8 @@ every flag to rl_zoo3 unchanged:
 - their Optuna samplers to ``rl_zoo3.hyperparams_opt`` (``optimize``);
 - ``noise_dt`` as a hyper-parameter next to ``noise_type``/``noise_std``: rl_zoo3 builds an
   Ornstein-Uhlenbeck noise with SB3's default dt = 1e-2; the paper's process has dt = 1;
+- ``noise_anneal: {start: S, end: E, final_scale: F}`` (ours): the noise at full scale for S samples, then
+  scaled down linearly to F at sample E (:class:`~sb3_mpqdpg.common.noise.AnnealedActionNoise`);
 - ``env_kwargs`` in a config's env block (e.g. ``zoo_configs/mpqdpg_tracking.yml``): ``train`` passes
   them as rl_zoo3's ``--env-kwargs`` (so they are saved in the run's ``args.yml``, which ``enjoy``
   reads back) unless the command line gives ``--env-kwargs`` itself; they never reach the model.
@@ -36,6 +38,7 @@ from stable_baselines3.common.noise import NormalActionNoise, OrnsteinUhlenbeckA
 import sb3_mpqdpg  # noqa: F401  (registers the env ids)
 from sb3_mpqdpg.algorithms import algorithm_class
 from sb3_mpqdpg.common.denormals import flush_denormals
+from sb3_mpqdpg.common.noise import annealed
 from sb3_mpqdpg.mpqdpg import ornstein_uhlenbeck_noise
 
 COMMANDS = ("train", "enjoy", "optimize")
@@ -73,12 +76,15 @@ def _with_noise_dt(preprocess):
     def wrapper(self, hyperparams, saved_hyperparams, env):
         hyperparams.pop("env_kwargs", None)  # the env's, passed as --env-kwargs by main()
         noise_dt = hyperparams.pop("noise_dt", None)
+        anneal = hyperparams.pop("noise_anneal", None)
         hyperparams = preprocess(self, hyperparams, saved_hyperparams, env)
         if noise_dt is not None:
             noise = hyperparams.get("action_noise")
             if not isinstance(noise, OrnsteinUhlenbeckActionNoise):
                 raise ValueError("noise_dt needs noise_type: ornstein-uhlenbeck")
             noise._dt = float(noise_dt)
+        if anneal is not None:
+            hyperparams["action_noise"] = annealed(hyperparams.get("action_noise"), anneal)
         return hyperparams
 
     wrapper._sb3_mpqdpg = True  # type: ignore[attr-defined]
@@ -166,7 +172,7 @@ def load_hyperparams(
     """The constructor keyword arguments of one env block of a zoo config, as rl_zoo3 would build them.
 
     Handles what this project's configs use: ``policy_kwargs`` (a Python string), ``noise_type`` /
-    ``noise_std`` / ``noise_dt`` (to an ``ActionNoise``), and drops what belongs to the launcher
+    ``noise_std`` / ``noise_dt`` / ``noise_anneal`` (to an ``ActionNoise``), and drops what belongs to the launcher
     (``n_timesteps``, ``policy``, ``callback``). ``overrides`` are merged into the block first, as
     rl_zoo3's ``-params`` would (so ``{"noise_dt": 0.01}`` changes the noise); the block's ``env_kwargs``
     are the env's (:func:`config_env_kwargs`), not the model's. Scripts (the experiment
@@ -202,6 +208,9 @@ def load_hyperparams(
             params["action_noise"] = NormalActionNoise(np.zeros(n_actions), noise_std * np.ones(n_actions))
         else:
             raise ValueError(f"{conf_file}: unknown noise_type {noise_type!r}")
+    anneal = params.pop("noise_anneal", None)
+    if anneal is not None:
+        params["action_noise"] = annealed(params.get("action_noise"), anneal)
     return params
 
 
