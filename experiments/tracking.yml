@@ -35,6 +35,8 @@
 #   (noise_anneal, ours). The published agent's cost is in the settled phase: after 20 s its RMS error on RT1's
 #   20 starts is 0.20 m (LOS-PID 0.07, DDPG 0.11) while it beats LOS-PID on the transient; with the paper's
 #   noise all through, the buffer holds few transitions from that close to the path.
+# - avg1e-4-actor1e-3: the actors' learning rate at the critics' 1e-3 (the paper: 1e-4; SB3's DDPG, which
+#   settles closer to the path, uses 1e-3 for both): an actor that follows its critic's optimum faster.
 # The comparison under the same formulation (env options), RT1 and RT2, three seeds each:
 # - td3, ddpg: SB3's own TD3 and DDPG as they are (zoo_configs/td3.yml, ddpg.yml: the paper's networks,
 #   noise, buffer and batch, SB3's learning rate 1e-3 for actor and critic, target networks).
@@ -69,6 +71,8 @@ variants:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, noise_std: 0.16}}
   mpqdpg-n2-avg1e-4-anneal:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, noise_anneal: {start: 50000, end: 100000, final_scale: 0.25}}}
+  mpqdpg-n2-avg1e-4-actor1e-3:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, actor_learning_rate: 0.001}}
   td3: {algo: td3, conf: zoo_configs/td3.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   ddpg: {algo: ddpg, conf: zoo_configs/ddpg.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n4-avg1e-4:
