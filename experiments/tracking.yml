@@ -37,6 +37,9 @@
 #   noise all through, the buffer holds few transitions from that close to the path.
 # - avg1e-4-actor1e-3: the actors' learning rate at the critics' 1e-3 (the paper: 1e-4; SB3's DDPG, which
 #   settles closer to the path, uses 1e-3 for both): an actor that follows its critic's optimum faster.
+# - avg1e-4-target0.005: target networks (MPQDPG(target_tau=0.005), ours; SB3's DDPG's tau) for the bootstrap
+#   values. Lower critic L2 and lower noise (fixed or annealed) each made learning slower or less stable;
+#   the paper's MPQ-DPG has no other stabiliser, and DDPG, with target networks, settles closer to the path.
 # The comparison under the same formulation (env options), RT1 and RT2, three seeds each:
 # - td3, ddpg: SB3's own TD3 and DDPG as they are (zoo_configs/td3.yml, ddpg.yml: the paper's networks,
 #   noise, buffer and batch, SB3's learning rate 1e-3 for actor and critic, target networks).
@@ -73,6 +76,8 @@ variants:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, noise_anneal: {start: 50000, end: 100000, final_scale: 0.25}}}
   mpqdpg-n2-avg1e-4-actor1e-3:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, actor_learning_rate: 0.001}}
+  mpqdpg-n2-avg1e-4-target0.005:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, target_tau: 0.005}}
   td3: {algo: td3, conf: zoo_configs/td3.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   ddpg: {algo: ddpg, conf: zoo_configs/ddpg.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n4-avg1e-4:

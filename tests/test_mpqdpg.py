@@ -45,14 +45,18 @@ def np_critic(layers, s, a):
     return float((w3 @ h2 + b3)[0])
 
 
-def independent_mpq(model, data, gamma_l):
-    actors = [np_layers(a) for a in model.actor.members]
-    critics = [np_layers(c) for c in model.critic.members]
+def independent_mpq(model, data, gamma_l, targets=False):
+    """Algorithm 1 in numpy; ``targets``: the bootstrap values from the target networks (``target_tau``, ours)."""
+    live_critics = [np_layers(c) for c in model.critic.members]
+    actor_source = model.policy.actor_target if targets else model.actor
+    critic_source = model.policy.critic_target if targets else model.critic
+    actors = [np_layers(a) for a in actor_source.members]
+    critics = [np_layers(c) for c in critic_source.members]
     n, m = len(actors), len(critics)
     s, a, s1 = (t.double().numpy() for t in (data.observations, data.actions, data.next_observations))
     r, d = data.rewards.double().numpy()[:, 0], data.dones.double().numpy()[:, 0]
     B = len(r)
-    q = np.array([[np_critic(critics[j], s[k], a[k]) for k in range(B)] for j in range(m)])
+    q = np.array([[np_critic(live_critics[j], s[k], a[k]) for k in range(B)] for j in range(m)])
     next_a = [[np_actor(actors[i], s1[k]) for k in range(B)] for i in range(n)]
     next_q = np.array([[[np_critic(critics[j], s1[k], next_a[i][k]) for k in range(B)] for i in range(n)] for j in range(m)])
     prev = model.last_actor_index
@@ -558,3 +562,47 @@ def test_actor_averaging_leaves_learning_unchanged_and_acts_with_the_weight_aver
     for bad in (0.0, 1.5, True, "0.1"):
         with pytest.raises(ValueError, match="actor_averaging"):
             MPQDPG("MlpPolicy", "Pendulum-v1", actor_averaging=bad, **kwargs)
+
+
+def test_target_networks_give_the_bootstrap_values_and_follow_by_polyak_steps(tmp_path):
+    model = make(n=3, m=4, seed=0, target_tau=0.1)
+    set_fixed_weights(model, 7)  # every parameter, the targets' too: they differ from the live networks
+    data = fixed_batch(np.random.default_rng(3))
+    gamma_l = np.full(len(data.rewards), 0.99)
+    q, eabe, c, best, target = independent_mpq(model, data, gamma_l, targets=True)
+    got = model.mpq_target(data)
+    np.testing.assert_allclose(th.stack(got.current_q).detach().numpy(), q, rtol=1e-5, atol=1e-5)  # live critics
+    np.testing.assert_allclose(got.eabe.numpy(), eabe, rtol=1e-5, atol=1e-5)
+    assert got.critic_index == c
+    np.testing.assert_array_equal(got.next_action_index.numpy(), best)
+    np.testing.assert_allclose(got.target.numpy(), target, rtol=1e-5, atol=1e-5)
+    live = independent_mpq(model, data, gamma_l, targets=False)[-1]
+    assert not np.allclose(live, target)  # the targets, not the live networks, gave it
+    # one gradient step: one critic and one actor trained, every target moved by tau towards its live network
+    model.learn(100)
+    before = snapshot(model)
+    targets_before = [w.clone() for net in (model.policy.actor_target, model.policy.critic_target) for w in net.stacked()]
+    counts = model.critic_selection_counts.copy()
+    model.train(gradient_steps=1, batch_size=16)
+    after = snapshot(model)
+    (c,) = np.flatnonzero(model.critic_selection_counts - counts)
+    assert changed_members(before, after, "critic") == {c}
+    assert changed_members(before, after, "actor") == {model.last_actor_index}
+    lives = [w for net in (model.actor, model.critic) for w in net.stacked()]
+    targets_after = [w for net in (model.policy.actor_target, model.policy.critic_target) for w in net.stacked()]
+    for b, a, w in zip(targets_before, targets_after, lives, strict=True):
+        th.testing.assert_close(a, b + 0.1 * (w - b))
+    # the targets never act, and they are saved
+    obs = np.random.default_rng(0).uniform(-1, 1, (4, 10)).astype(np.float32)
+    with th.no_grad():
+        mean_live = model.actor(th.as_tensor(obs)).mean(dim=0).numpy()
+    np.testing.assert_allclose(model.predict(obs, deterministic=True)[0], model.policy.unscale_action(mean_live), rtol=1e-5)
+    model.save(tmp_path / "targets")
+    loaded = MPQDPG.load(tmp_path / "targets", device="cpu")
+    assert loaded.target_tau == 0.1
+    for key, value in model.policy.state_dict().items():
+        assert th.equal(value, loaded.policy.state_dict()[key]), key
+    assert any(key.startswith("critic_target.") for key in loaded.policy.state_dict())
+    for bad in (0.0, 1.5, True, "0.1"):
+        with pytest.raises(ValueError, match="target_tau"):
+            make(target_tau=bad)

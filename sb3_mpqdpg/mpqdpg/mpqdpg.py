@@ -23,6 +23,7 @@ from sb3_mpqdpg.mpqdpg.policies import (
     check_action_bounding,
     check_actor_averaging,
     check_ensemble_sizes,
+    check_target_tau,
 )
 
 SelfMPQDPG = TypeVar("SelfMPQDPG", bound="MPQDPG")
@@ -64,7 +65,7 @@ class MPQDPG(OffPolicyAlgorithm):
     Paper: W. Shi, S. Song, C. Wu and C. L. P. Chen, "Multi Pseudo Q-Learning-Based Deterministic
     Policy Gradient for Tracking Control of Autonomous Underwater Vehicles", IEEE TNNLS.
 
-    n actors and m critics, no target networks (Algorithm 1). Every gradient step:
+    n actors and m critics, no target networks (Algorithm 1; ``target_tau`` adds them, ours). Every gradient step:
     the critic with the largest expected absolute Bellman error (EABE, eq. 20) is trained towards
     the Multi Pseudo Q-learning target (eq. 27-29): the next action is the sub-greedy action under
     that critic among the n actors' actions, valued by the average of the other m - 1 critics;
@@ -92,6 +93,11 @@ class MPQDPG(OffPolicyAlgorithm):
         with which the deterministic policy acts (``predict(..., deterministic=True)``: evaluation and
         deployment); exploration and training use the live actors, so learning is unchanged (weight
         averaging against a policy that swings between updates: Nikishin et al. 2018, after SWA)
+    :param target_tau: *ours*, off (None, the paper: no target networks) by default: a Polyak rate tau in
+        (0, 1] for target copies of every actor and critic, ``w' <- (1 - tau) w' + tau w`` after each gradient
+        step; the EABE bootstrap and the MPQ target (eq. 20, 27-29) then use the target actors' next actions
+        and the target critics' values (as DDPG's targets, Lillicrap et al. 2016; SB3's DDPG and TD3 call it
+        ``tau``, 0.005). The critics' own Q_j(s_l, a_l) and the actor update stay the live networks'
     :param buffer_size: size of the replay buffer (10 000)
     :param learning_starts: steps of uniformly random actions before learning starts
         (*ours*: 64, the smallest number that fills one minibatch; the paper is silent)
@@ -136,6 +142,7 @@ class MPQDPG(OffPolicyAlgorithm):
         critic_weight_decay: float = 1e-2,
         action_bounding: str = "tanh",
         actor_averaging: float | None = None,
+        target_tau: float | None = None,
         buffer_size: int = 10_000,
         learning_starts: int = 64,
         batch_size: int = 64,
@@ -159,6 +166,7 @@ class MPQDPG(OffPolicyAlgorithm):
         n_actors, n_critics = check_ensemble_sizes(n_actors, n_critics)
         check_action_bounding(action_bounding)
         check_actor_averaging(actor_averaging)
+        check_target_tau(target_tau)
         for name, value in (("batch_size", batch_size), ("buffer_size", buffer_size)):
             if not (isinstance(value, (int, np.integer)) and not isinstance(value, bool) and value >= 1):
                 raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
@@ -173,7 +181,7 @@ class MPQDPG(OffPolicyAlgorithm):
             buffer_size,
             learning_starts,
             batch_size,
-            0.0,  # tau: there are no target networks
+            0.0 if target_tau is None else float(target_tau),  # SB3's tau: 0, no target networks (the paper)
             gamma,
             train_freq,
             gradient_steps,
@@ -201,6 +209,7 @@ class MPQDPG(OffPolicyAlgorithm):
         self.critic_weight_decay = critic_weight_decay
         self.action_bounding = action_bounding
         self.actor_averaging = actor_averaging
+        self.target_tau = target_tau
         self.flush_denormals = flush_denormals
         if _init_setup_model:
             self._setup_model()
@@ -217,6 +226,8 @@ class MPQDPG(OffPolicyAlgorithm):
         )
         if self.actor_averaging is not None:  # absent (the paper's policy) unless asked for: old saves load as they were
             self.policy_kwargs["actor_averaging"] = self.actor_averaging
+        if self.target_tau is not None:  # likewise: the paper has no target networks
+            self.policy_kwargs["target_tau"] = self.target_tau
         super()._setup_model()
         self._create_aliases()
         if isinstance(self.action_noise, str):
@@ -241,9 +252,10 @@ class MPQDPG(OffPolicyAlgorithm):
 
         # Q_j(s_l, a_l) for every critic, each with its own graph: the trained critic's loss reuses its own
         current_q = [member(obs, replay_data.actions).squeeze(1) for member in self.critic.members]  # m x [B]
+        actors, critics = self.policy.bootstrap_networks()  # the live ones (the paper), or targets (target_tau)
         with th.no_grad():
-            next_actions = self.actor(next_obs)  # [n, B, act]: mu_i(s_{l+1}) for every actor
-            next_q = self.critic(next_obs, next_actions)  # [m, n, B]: Q_j(s_{l+1}, mu_i(s_{l+1}))
+            next_actions = actors(next_obs)  # [n, B, act]: mu_i(s_{l+1}) for every actor
+            next_q = critics(next_obs, next_actions)  # [m, n, B]: Q_j(s_{l+1}, mu_i(s_{l+1}))
             # EABE_j: each critic against its own bootstrap at the last-updated actor's action
             bellman = th.stack(current_q) - rewards - bootstrap * next_q[:, self.last_actor_index]  # [m, B]
             eabe = bellman.abs().mean(dim=1)  # [m]
@@ -297,6 +309,7 @@ class MPQDPG(OffPolicyAlgorithm):
                 param.grad = grad
             self.policy.actor_optimizers[a].step()
             self.policy.update_actor_average()  # ours, actor_averaging (none without it)
+            self.policy.update_targets()  # ours, target_tau (none without it)
             self.last_actor_index = a
 
             self.critic_selection_counts[c] += 1

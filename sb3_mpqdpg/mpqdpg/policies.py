@@ -67,12 +67,21 @@ def check_action_bounding(action_bounding: Any) -> str:
     return action_bounding
 
 
-def check_actor_averaging(actor_averaging: Any) -> float | None:
-    if actor_averaging is None:
+def check_rate(name: str, value: Any) -> float | None:
+    """``value`` as a float if it is None (off) or a rate in (0, 1], else a ValueError naming ``name``."""
+    if value is None:
         return None
-    if isinstance(actor_averaging, bool) or not isinstance(actor_averaging, (int, float)) or not 0 < actor_averaging <= 1:
-        raise ValueError(f"actor_averaging must be None (off) or a rate in (0, 1], got {actor_averaging!r}")
-    return float(actor_averaging)
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 < value <= 1:
+        raise ValueError(f"{name} must be None (off) or a rate in (0, 1], got {value!r}")
+    return float(value)
+
+
+def check_actor_averaging(actor_averaging: Any) -> float | None:
+    return check_rate("actor_averaging", actor_averaging)
+
+
+def check_target_tau(target_tau: Any) -> float | None:
+    return check_rate("target_tau", target_tau)
 
 
 def check_ensemble_sizes(n_actors: Any, n_critics: Any) -> tuple[int, int]:
@@ -239,7 +248,8 @@ class CriticEnsemble(_Ensemble):
 
 
 class MPQDPGPolicy(BasePolicy):
-    """Hybrid actors-critics policy of MPQ-DPG (Section IV-A): n actors, m critics, no target networks.
+    """Hybrid actors-critics policy of MPQ-DPG (Section IV-A): n actors, m critics, no target networks
+    (unless ``target_tau``, ours).
 
     Acting uses the average policy of eq. (19), ``mu_f(s) = (1/n) sum_i mu_theta_i(s)``.
     Every actor and every critic has its own optimizer (``actor_optimizers[i]``,
@@ -267,6 +277,9 @@ class MPQDPGPolicy(BasePolicy):
         ``deterministic=True`` (evaluation), with the live actors otherwise (exploration)
     :param optimizer_kwargs: extra keyword arguments of every member's optimizer (with Adam,
         ``{"fused": True}`` by default: the same algorithm, a faster kernel)
+    :param target_tau: *ours*, None (the paper: no target networks) or a Polyak rate tau in (0, 1]: keep target
+        copies of every actor and critic (``actor_target``, ``critic_target``), moved towards them by
+        :meth:`update_targets` after each gradient step, from which the algorithm computes its bootstrap values
     """
 
     actor: ActorEnsemble
@@ -290,6 +303,7 @@ class MPQDPGPolicy(BasePolicy):
         optimizer_class: type[th.optim.Optimizer] = th.optim.Adam,
         optimizer_kwargs: dict[str, Any] | None = None,
         actor_averaging: float | None = None,
+        target_tau: float | None = None,
     ):
         super().__init__(
             observation_space,
@@ -323,6 +337,7 @@ class MPQDPGPolicy(BasePolicy):
         self.action_bounding = check_action_bounding(action_bounding)
         self.actor_lr_schedule = actor_lr_schedule
         self.actor_averaging = check_actor_averaging(actor_averaging)
+        self.target_tau = check_target_tau(target_tau)
         self._build(lr_schedule, actor_lr_schedule or lr_schedule, actor_arch, critic_arch)
 
     def _build(
@@ -350,6 +365,20 @@ class MPQDPGPolicy(BasePolicy):
             )  # fmt: skip
             self.actor_average.load_state_dict(self.actor.state_dict())
             self.actor_average.requires_grad_(False)
+        # ours (target_tau): target networks, Polyak averages of every member, for the bootstrap values only
+        self.actor_target = self.critic_target = None
+        if self.target_tau is not None:
+            self.actor_target = ActorEnsemble(
+                [ActorNet(features_dim, action_dim, actor_arch, self.activation_fn, self.action_bounding)
+                 for _ in range(self.n_actors)]
+            )  # fmt: skip
+            self.critic_target = CriticEnsemble(
+                [CriticNet(features_dim, action_dim, critic_arch, self.activation_fn) for _ in range(self.n_critics)]
+            )
+            self.actor_target.load_state_dict(self.actor.state_dict())
+            self.critic_target.load_state_dict(self.critic.state_dict())
+            self.actor_target.requires_grad_(False)
+            self.critic_target.requires_grad_(False)
         self._mode_dependent = [m for m in self.modules() if m is not self and type(m) not in _MODE_FREE]
         # One optimizer per member; attribute names contain "optim" for SB3's save/load.
         self.actor_optimizers = []
@@ -382,6 +411,7 @@ class MPQDPGPolicy(BasePolicy):
                 optimizer_class=self.optimizer_class,
                 optimizer_kwargs=self.optimizer_kwargs,
                 actor_averaging=self.actor_averaging,
+                target_tau=self.target_tau,
             )
         )
         return data
@@ -417,6 +447,22 @@ class MPQDPGPolicy(BasePolicy):
             return
         for average, weights in zip(self.actor_average.stacked(), self.actor.stacked(), strict=True):
             average.lerp_(weights, self.actor_averaging)
+
+    @th.no_grad()
+    def update_targets(self) -> None:
+        """One Polyak step of the target networks (``target_tau`` = tau): ``w' <- (1 - tau) w' + tau w``."""
+        if self.actor_target is None or self.critic_target is None:
+            return
+        for target, live in ((self.actor_target, self.actor), (self.critic_target, self.critic)):
+            for target_weights, weights in zip(target.stacked(), live.stacked(), strict=True):
+                target_weights.lerp_(weights, self.target_tau)
+
+    def bootstrap_networks(self) -> tuple[ActorEnsemble, CriticEnsemble]:
+        """The actors and critics the bootstrap values come from: the target networks with ``target_tau``,
+        the live ones otherwise (the paper)."""
+        if self.actor_target is None or self.critic_target is None:
+            return self.actor, self.critic
+        return self.actor_target, self.critic_target
 
 
 #: Module types whose forward pass does not depend on train/eval mode.
