@@ -27,7 +27,7 @@
 # - fine0.5-avg1e-4: the two together; stopped at 100 episodes on seed 1, whose live actors (fine0.5's
 #   training) had not come below -1.6e4 by then.
 # The chosen configuration, avg1e-4, runs on RT2 and on a third seed.
-# Levers over avg1e-4, against the gap it leaves (a steady 0.3 m offset, evaluations that still swing):
+# Levers over avg1e-4, against the gap it leaves (the error once settled, evaluations that still swing):
 # - avg1e-4-l2e-3: the critics' L2 at 1e-3 instead of the paper's 1e-2 (SB3's DDPG, with none, comes closer
 #   on RT1); a weight penalty that strong flattens the critics' action gradient near the path.
 # - avg1e-4-ou0.16: ou0.16's halved noise over avg1e-4; stopped at 125 episodes on seed 0, not learned by then.
@@ -40,6 +40,8 @@
 # - avg1e-4-target0.005: target networks (MPQDPG(target_tau=0.005), ours; SB3's DDPG's tau) for the bootstrap
 #   values. Lower critic L2 and lower noise (fixed or annealed) each made learning slower or less stable;
 #   the paper's MPQ-DPG has no other stabiliser, and DDPG, with target networks, settles closer to the path.
+# None of the five was kept (x LOS-PID, median 100-150; avg1e-4: 1.42, 1.29): l2e-3 1.44 and seed 1 not learned
+# by episode 80 (stopped); anneal 2.50, 1.50; actor1e-3 1.95; target0.005 2.19 (seed 0 only, the rest not run).
 # The comparison under the same formulation (env options), RT1 and RT2, three seeds each:
 # - td3, ddpg: SB3's own TD3 and DDPG as they are (zoo_configs/td3.yml, ddpg.yml: the paper's networks,
 #   noise, buffer and batch, SB3's learning rate 1e-3 for actor and critic, target networks).
