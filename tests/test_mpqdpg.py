@@ -134,18 +134,25 @@ def changed_members(before, after, kind):
     return changed
 
 
+def one_step(model, batch_size):
+    """One gradient step, checked to train exactly the critic it counts and the actor it names; the parameters
+    before and after it and that critic's index."""
+    before = snapshot(model)
+    counts = model.critic_selection_counts.copy()
+    model.train(gradient_steps=1, batch_size=batch_size)
+    after = snapshot(model)
+    (c,) = np.flatnonzero(model.critic_selection_counts - counts)
+    assert changed_members(before, after, "critic") == {c}
+    assert changed_members(before, after, "actor") == {model.last_actor_index}
+    return before, after, c
+
+
 @pytest.mark.parametrize("selection", ["eabe", "random"])
 def test_one_gradient_step_changes_exactly_one_critic_and_one_actor(selection):
     model = make(n=3, m=4, seed=1, critic_selection=selection)
     model.learn(300)  # every member has Adam moments and weight decay by now
     for _ in range(5):
-        before = snapshot(model)
-        counts = model.critic_selection_counts.copy()
-        model.train(gradient_steps=1, batch_size=32)
-        after = snapshot(model)
-        (c,) = np.flatnonzero(model.critic_selection_counts - counts)
-        assert changed_members(before, after, "critic") == {c}
-        assert changed_members(before, after, "actor") == {model.last_actor_index}
+        before, after, c = one_step(model, batch_size=32)
         for name in after:  # every parameter of the trained members moved
             if name.startswith(f"critic.members.{c}.") or name.startswith(f"actor.members.{model.last_actor_index}."):
                 assert not th.equal(before[name], after[name]), name
@@ -580,14 +587,8 @@ def test_target_networks_give_the_bootstrap_values_and_follow_by_polyak_steps(tm
     assert not np.allclose(live, target)  # the targets, not the live networks, gave it
     # one gradient step: one critic and one actor trained, every target moved by tau towards its live network
     model.learn(100)
-    before = snapshot(model)
     targets_before = [w.clone() for net in (model.policy.actor_target, model.policy.critic_target) for w in net.stacked()]
-    counts = model.critic_selection_counts.copy()
-    model.train(gradient_steps=1, batch_size=16)
-    after = snapshot(model)
-    (c,) = np.flatnonzero(model.critic_selection_counts - counts)
-    assert changed_members(before, after, "critic") == {c}
-    assert changed_members(before, after, "actor") == {model.last_actor_index}
+    one_step(model, batch_size=16)
     lives = [w for net in (model.actor, model.critic) for w in net.stacked()]
     targets_after = [w for net in (model.policy.actor_target, model.policy.critic_target) for w in net.stacked()]
     for b, a, w in zip(targets_before, targets_after, lives, strict=True):
