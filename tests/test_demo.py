@@ -15,7 +15,8 @@ PAPER_CONF = str(Path(__file__).resolve().parents[1] / "zoo_configs" / "mpqdpg.y
 
 def test_demo_trains_evaluates_and_resumes(tmp_path):
     summary = main(["--timesteps", "300", "--out", str(tmp_path), "--checkpoint-freq", "100"])
-    assert set(summary) == {"total_reward", "rms_error", "max_error"} and summary["total_reward"] < 0
+    assert set(summary) == {"total_reward", "rms_error", "max_error", "tracking_cost", "effort_cost",
+                            "settled_rms_error", "lag", "offset"} and summary["total_reward"] < 0  # fmt: skip
     assert (tmp_path / "demo_RT1.png").stat().st_size > 10_000
     assert list((tmp_path / "tensorboard").rglob("events.out.tfevents.*"))
     assert sorted(p.name for p in (tmp_path / "checkpoints").glob("mpqdpg_*_steps.zip"))[-1] == "mpqdpg_300_steps.zip"
