@@ -346,39 +346,34 @@ class MPQDPGPolicy(BasePolicy):
         self.features_extractor = self.make_features_extractor()
         features_dim = self.features_extractor.features_dim
         action_dim = get_action_dim(self.action_space)
-        self.actor = ActorEnsemble(
-            [
-                ActorNet(features_dim, action_dim, actor_arch, self.activation_fn, self.action_bounding)
-                for _ in range(self.n_actors)
-            ]
-        )
-        self.critic = CriticEnsemble(
-            [CriticNet(features_dim, action_dim, critic_arch, self.activation_fn) for _ in range(self.n_critics)]
-        )
+
+        def actors() -> ActorEnsemble:
+            return ActorEnsemble(
+                [ActorNet(features_dim, action_dim, actor_arch, self.activation_fn, self.action_bounding)
+                 for _ in range(self.n_actors)]
+            )  # fmt: skip
+
+        def critics() -> CriticEnsemble:
+            return CriticEnsemble(
+                [CriticNet(features_dim, action_dim, critic_arch, self.activation_fn) for _ in range(self.n_critics)]
+            )
+
+        def frozen_copy(copy: _Ensemble, of: _Ensemble) -> _Ensemble:
+            copy.load_state_dict(of.state_dict())
+            return copy.requires_grad_(False)
+
+        self.actor = actors()
+        self.critic = critics()
         # ours (actor_averaging): an exponential moving average of every actor's weights, which the
         # deterministic policy uses; it is not trained and never feeds back into training
         self.actor_average = None
         if self.actor_averaging is not None:
-            self.actor_average = ActorEnsemble(
-                [ActorNet(features_dim, action_dim, actor_arch, self.activation_fn, self.action_bounding)
-                 for _ in range(self.n_actors)]
-            )  # fmt: skip
-            self.actor_average.load_state_dict(self.actor.state_dict())
-            self.actor_average.requires_grad_(False)
+            self.actor_average = frozen_copy(actors(), self.actor)
         # ours (target_tau): target networks, Polyak averages of every member, for the bootstrap values only
         self.actor_target = self.critic_target = None
         if self.target_tau is not None:
-            self.actor_target = ActorEnsemble(
-                [ActorNet(features_dim, action_dim, actor_arch, self.activation_fn, self.action_bounding)
-                 for _ in range(self.n_actors)]
-            )  # fmt: skip
-            self.critic_target = CriticEnsemble(
-                [CriticNet(features_dim, action_dim, critic_arch, self.activation_fn) for _ in range(self.n_critics)]
-            )
-            self.actor_target.load_state_dict(self.actor.state_dict())
-            self.critic_target.load_state_dict(self.critic.state_dict())
-            self.actor_target.requires_grad_(False)
-            self.critic_target.requires_grad_(False)
+            self.actor_target = frozen_copy(actors(), self.actor)
+            self.critic_target = frozen_copy(critics(), self.critic)
         self._mode_dependent = [m for m in self.modules() if m is not self and type(m) not in _MODE_FREE]
         # One optimizer per member; attribute names contain "optim" for SB3's save/load.
         self.actor_optimizers = []
