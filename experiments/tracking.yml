@@ -42,6 +42,11 @@
 #   the paper's MPQ-DPG has no other stabiliser, and DDPG, with target networks, settles closer to the path.
 # None of the five was kept (x LOS-PID, median 100-150; avg1e-4: 1.42, 1.29): l2e-3 1.44 and seed 1 not learned
 # by episode 80 (stopped); anneal 2.50, 1.50; actor1e-3 1.95; target0.005 2.19 (seed 0 only, the rest not run).
+# - avg1e-4-thrust0.08: the thrust channel's OU sigma at 0.08 (stationary std 0.15 of the range, 13 N), the
+#   rudder's at the paper's 0.32. The published agent's settled error on RT1 is along-track (a lag growing to
+#   0.44 m as the reference slows to 0.9 m/s; cross-track as LOS-PID's), and it needs 1-7 N of the 86 N thrust
+#   range where the paper's noise has a stationary std of 50 N: the buffer holds little of the thrust near
+#   the one that keeps pace.
 # The comparison under the same formulation (env options), RT1 and RT2, three seeds each:
 # - td3, ddpg: SB3's own TD3 and DDPG as they are (zoo_configs/td3.yml, ddpg.yml: the paper's networks,
 #   noise, buffer and batch, SB3's learning rate 1e-3 for actor and critic, target networks).
@@ -80,6 +85,8 @@ variants:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, actor_learning_rate: 0.001}}
   mpqdpg-n2-avg1e-4-target0.005:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, target_tau: 0.005}}
+  mpqdpg-n2-avg1e-4-thrust0.08:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, noise_std: [0.08, 0.32]}}
   td3: {algo: td3, conf: zoo_configs/td3.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   ddpg: {algo: ddpg, conf: zoo_configs/ddpg.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n4-avg1e-4:
