@@ -38,7 +38,7 @@ from stable_baselines3.common.noise import NormalActionNoise, OrnsteinUhlenbeckA
 import sb3_mpqdpg  # noqa: F401  (registers the env ids)
 from sb3_mpqdpg.algorithms import algorithm_class
 from sb3_mpqdpg.common.denormals import flush_denormals
-from sb3_mpqdpg.common.noise import annealed
+from sb3_mpqdpg.common.noise import annealed, noise_sigma
 from sb3_mpqdpg.mpqdpg import ornstein_uhlenbeck_noise
 
 COMMANDS = ("train", "enjoy", "optimize")
@@ -71,12 +71,15 @@ def sample_mpqdpg_params(trial: optuna.Trial, n_actions: int, n_envs: int, addit
 
 
 def _with_noise_dt(preprocess):
-    """Wrap ``ExperimentManager._preprocess_action_noise`` so that ``noise_dt`` sets the OU time step."""
+    """Wrap ``ExperimentManager._preprocess_action_noise`` so that ``noise_dt`` sets the OU time step,
+    ``noise_anneal`` anneals the noise and a per-action ``noise_std`` list is checked first."""
 
     def wrapper(self, hyperparams, saved_hyperparams, env):
         hyperparams.pop("env_kwargs", None)  # the env's, passed as --env-kwargs by main()
         noise_dt = hyperparams.pop("noise_dt", None)
         anneal = hyperparams.pop("noise_anneal", None)
+        if hyperparams.get("noise_std") is not None:  # a list: one per action (ours); rl_zoo3 broadcasts it
+            noise_sigma(hyperparams["noise_std"], env.action_space.shape[0])
         hyperparams = preprocess(self, hyperparams, saved_hyperparams, env)
         if noise_dt is not None:
             noise = hyperparams.get("action_noise")
@@ -205,7 +208,7 @@ def load_hyperparams(
                 n_actions, sigma=noise_std, dt=1e-2 if noise_dt is None else noise_dt
             )
         elif "normal" in noise_type:
-            params["action_noise"] = NormalActionNoise(np.zeros(n_actions), noise_std * np.ones(n_actions))
+            params["action_noise"] = NormalActionNoise(np.zeros(n_actions), noise_sigma(noise_std, n_actions))
         else:
             raise ValueError(f"{conf_file}: unknown noise_type {noise_type!r}")
     anneal = params.pop("noise_anneal", None)

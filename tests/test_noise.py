@@ -78,3 +78,24 @@ def test_one_sample_per_step_and_the_count_is_saved(tmp_path):
     model.save(tmp_path / "m")
     loaded = MPQDPG.load(tmp_path / "m", device="cpu")
     assert loaded.action_noise.samples == noise.samples and loaded.action_noise.scale() == pytest.approx(0.1)
+
+
+@pytest.mark.parametrize("noise_type", ["ornstein-uhlenbeck", "normal"])
+def test_noise_std_may_give_each_action_its_own_scale(noise_type):
+    params = load_hyperparams(CONFIGS / "mpqdpg.yml", "RemusTracking-RT1-v0", 2,
+                              {"noise_type": noise_type, "noise_std": [0.08, 0.32]})  # fmt: skip
+    noise = params["action_noise"]
+    samples = np.array([noise() for _ in range(20000)])
+    stationary = 1.0 / np.sqrt(2 * 0.15) if noise_type == "ornstein-uhlenbeck" else 1.0  # OU, theta 0.15, dt 1
+    np.testing.assert_allclose(samples.std(axis=0), np.array([0.08, 0.32]) * stationary, rtol=0.1)
+    # rl_zoo3's route checks the list before it broadcasts it
+    built = _with_noise_dt(lambda self, h, s, e: h)
+    env = type("Env", (), {"action_space": type("Box", (), {"shape": (2,)})()})()
+    with pytest.raises(ValueError, match="noise_std must be a number >= 0 or a list of 2"):
+        built(None, {"noise_std": [0.1, 0.2, 0.3]}, {}, env)
+
+
+@pytest.mark.parametrize("noise_std", [[0.1, 0.2, 0.3], [0.1, -0.2], -0.1, "0.3", [[0.1, 0.2]], [0.1, float("nan")]])
+def test_bad_noise_std_names_itself(noise_std):
+    with pytest.raises(ValueError, match="noise_std must be a number >= 0 or a list of 2"):
+        load_hyperparams(CONFIGS / "mpqdpg.yml", "RemusTracking-RT1-v0", 2, {"noise_std": noise_std})

@@ -1,4 +1,5 @@
-"""Exploration noise that anneals (ours): ``noise_anneal`` in a zoo config or a spec's hyper-parameters.
+"""Exploration noise: one scale per action channel (:func:`noise_sigma`) and noise that anneals (ours:
+``noise_anneal`` in a zoo config or a spec's hyper-parameters).
 
 The paper explores with one Ornstein-Uhlenbeck process for the whole run (sigma 0.32, theta 0.15, dt 1: a
 stationary standard deviation of 0.58 of the action range). Noise that large keeps the vehicle off the path: the
@@ -13,6 +14,23 @@ from typing import Any
 
 import numpy as np
 from stable_baselines3.common.noise import ActionNoise
+
+
+def noise_sigma(noise_std: Any, n_actions: int) -> np.ndarray:
+    """``noise_std`` as one scale per action channel: a number (every channel) or a sequence of ``n_actions``
+    numbers >= 0 (ours: e.g. ``[0.08, 0.32]`` explores the thrust with a quarter of the rudder's noise)."""
+    values = np.atleast_1d(np.asarray(noise_std, dtype=object))
+    if (
+        values.ndim != 1
+        or len(values) not in (1, n_actions)
+        or not all(
+            isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, bool) and np.isfinite(v) and v >= 0
+            for v in values
+        )
+    ):
+        raise ValueError(f"noise_std must be a number >= 0 or a list of {n_actions} (one per action), got {noise_std!r}")
+    return np.asarray(values, dtype=float) * np.ones(n_actions)
+
 
 #: the keys of ``noise_anneal``
 ANNEAL_KEYS = ("start", "end", "final_scale")

@@ -1,6 +1,7 @@
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from typing import Any, ClassVar, NamedTuple, TypeVar
 
 import numpy as np
@@ -15,6 +16,7 @@ from stable_baselines3.common.utils import FloatSchedule, update_learning_rate
 from torch.nn import functional as F
 
 from sb3_mpqdpg.common.denormals import flush_denormals
+from sb3_mpqdpg.common.noise import noise_sigma
 from sb3_mpqdpg.mpqdpg.policies import (
     ActorEnsemble,
     CriticEnsemble,
@@ -36,14 +38,16 @@ PAPER_TOTAL_TIMESTEPS = 1_500_000
 SATURATION_LEVEL = 0.99
 
 
-def ornstein_uhlenbeck_noise(action_dim: int, sigma: float = 0.32, theta: float = 0.15, dt: float = 1.0) -> ActionNoise:
+def ornstein_uhlenbeck_noise(
+    action_dim: int, sigma: float | Sequence[float] = 0.32, theta: float = 0.15, dt: float = 1.0
+) -> ActionNoise:
     """The paper's exploration noise: an Ornstein-Uhlenbeck process, theta 0.15, sigma 0.32 (Section V).
 
     ``dt=1`` is the DDPG paper's discretisation ``x += theta (mu - x) + sigma N(0, 1)`` (ours: the
     paper gives no time step; SB3's default ``dt=1e-2`` would make the noise drift over hundreds
-    of steps). In the policy's [-1, 1] action space.
+    of steps). In the policy's [-1, 1] action space; ``sigma`` may give one value per action channel (ours).
     """
-    return OrnsteinUhlenbeckActionNoise(mean=np.zeros(action_dim), sigma=sigma * np.ones(action_dim), theta=theta, dt=dt)
+    return OrnsteinUhlenbeckActionNoise(mean=np.zeros(action_dim), sigma=noise_sigma(sigma, action_dim), theta=theta, dt=dt)
 
 
 class MPQTarget(NamedTuple):
