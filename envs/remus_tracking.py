@@ -41,6 +41,8 @@ ENVELOPE_DISTANCE = 1000.0  # m, bound on |e|
 OBSERVATIONS = ("paper", "tracking")
 #: What ``step`` returns as its reward (``reward=``): the paper's eq. (15), or ours, -log(1 + cost_scale * cost).
 REWARDS = ("paper", "log")
+#: how the first action becomes the thrust: the paper's linear (the action is the thrust) or cubic (ours)
+THRUST_MAPS = ("linear", "cubic")
 #: Scales of the tracking observation (ours): u / 3 m/s, v / 1 m/s, r / 1 rad/s and the reference's
 #: velocity / 2 m/s (RT1 starts at 2.36 m/s, RT2 moves at 0.8-1.3 m/s).
 TRACKING_VELOCITY_SCALES = (3.0, 1.0, 1.0)
@@ -123,6 +125,12 @@ class RemusTrackingEnv(gym.Env):
     :param max_rudder_rate: ours, the rudder's rate limit in rad/s (None: off; 20 deg/s is ``0.349``).
     :param thrust_time_constant: ours, a first-order lag of the thrust, in s (None: off). With either,
         ``info["tau"]`` is the input the vehicle felt, which the reward charges (:class:`envs.disturbances.Actuators`).
+    :param thrust_map: ours, how the first action becomes the thrust: ``"linear"`` (the paper's: the action
+        is the thrust, the default) or ``"cubic"``: the action is a command ``c`` in the same bounds, saturated,
+        and the thrust is ``b (c / b)^3`` with ``b`` the bound on ``c``'s side. The same thrust range, with the
+        policy's resolution where the vehicle cruises (1-7 N of the 86 N) two to six times finer.
+        ``info["tau"]`` and the reward hold the thrust; controllers that compute a thrust send
+        :meth:`thrust_command` of it.
     :param render_mode: ``"rgb_array"`` or ``"human"``.
 
     **Tracking observation** (``observation="tracking"``, ours; ``2 (1 + L) + 7`` values, L look-aheads,
@@ -148,6 +156,7 @@ class RemusTrackingEnv(gym.Env):
     fine_scale: float | None = None
     integral_time: float | None = None
     random_families: tuple[str, ...] = RANDOM_FAMILIES
+    thrust_map: str = "linear"
     _random_reference: bool = False
     # disturbances (ours), off: also for envs pickled before they existed
     current: OceanCurrent | None = None
@@ -185,6 +194,7 @@ class RemusTrackingEnv(gym.Env):
         sensor_noise: SensorNoise | Mapping[str, float] | None = None,
         max_rudder_rate: float | None = None,
         thrust_time_constant: float | None = None,
+        thrust_map: str = "linear",
     ):
         super().__init__()
         self._init_kwargs = dict(
@@ -195,6 +205,7 @@ class RemusTrackingEnv(gym.Env):
             cost_scale=cost_scale, fine_scale=fine_scale, integral_time=integral_time, random_families=random_families,
             current=current, coefficient_uncertainty=coefficient_uncertainty, plant_coefficients=plant_coefficients,
             sensor_noise=sensor_noise, max_rudder_rate=max_rudder_rate, thrust_time_constant=thrust_time_constant,
+            thrust_map=thrust_map,
         )  # fmt: skip
         self._check_formulation(observation, lookahead, position_scale, reward, cost_scale)
         self._check_precision_channels(fine_scale, integral_time)
@@ -234,6 +245,9 @@ class RemusTrackingEnv(gym.Env):
             low=np.array([lo, -max_rudder], dtype=np.float32), high=np.array([hi, max_rudder], dtype=np.float32)
         )
         self._thrust_low, self._thrust_high, self._rudder_max = lo, hi, float(max_rudder)
+        if thrust_map not in THRUST_MAPS:
+            raise ValueError(f"thrust_map must be one of {THRUST_MAPS}, got {thrust_map!r}")
+        self.thrust_map = thrust_map
         self._h = (float(self.H[0, 0]), float(self.H[0, 1]), float(self.H[1, 1]))
         self._set_disturbances(current, coefficient_uncertainty, plant_coefficients, sensor_noise, max_rudder_rate,
                                thrust_time_constant)  # fmt: skip
@@ -406,6 +420,15 @@ class RemusTrackingEnv(gym.Env):
         self.__dict__.update(state)
         self.__dict__.setdefault("_measured", self.__dict__.get("_state", (0.0,) * 6))
 
+    def thrust_command(self, thrust: float | np.ndarray) -> float | np.ndarray:
+        """The first action that gives ``thrust`` (N, within the bounds): the thrust itself, or under
+        ``thrust_map="cubic"`` the command ``c = cbrt(thrust b^2)``, ``b`` the bound on its side."""
+        if self.thrust_map == "linear":
+            return thrust
+        bound = np.where(np.asarray(thrust) >= 0.0, self._thrust_high, -self._thrust_low)
+        command = np.cbrt(thrust * bound * bound)
+        return float(command) if np.ndim(command) == 0 else command
+
     def reference_position(self, t: float) -> np.ndarray:
         """The reference ``d(t)`` (for controllers that need it beyond the observation)."""
         return np.asarray(self.reference(t), dtype=np.float64)
@@ -518,6 +541,9 @@ class RemusTrackingEnv(gym.Env):
             raise ValueError(f"action must be finite, got {action}")
         # sat(), eq. (4)
         thrust = min(max(thrust, self._thrust_low), self._thrust_high)
+        if self.thrust_map == "cubic":  # the saturated command c to b (c / b)^3, b the bound on c's side
+            bound = self._thrust_high if thrust >= 0.0 else -self._thrust_low
+            thrust = thrust * thrust * thrust / (bound * bound)
         rudder = min(max(rudder, -self._rudder_max), self._rudder_max)
         if self._actuators is not None:  # rate limit, lag: what the vehicle feels
             thrust, rudder = self._actuators.apply(thrust, rudder)

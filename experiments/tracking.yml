@@ -47,6 +47,8 @@
 #   0.44 m as the reference slows to 0.9 m/s; cross-track as LOS-PID's), and it needs 1-7 N of the 86 N thrust
 #   range where the paper's noise has a stationary std of 50 N: the buffer holds little of the thrust near
 #   the one that keeps pace.
+# - avg1e-4-cubic: the env's thrust_map="cubic" (ours): the thrust is 86 (c / 86)^3 of the first action c, so
+#   the policy's output and its noise move the thrust 2-6 times more finely at 1-7 N (docs/environment.md).
 # The comparison under the same formulation (env options), RT1 and RT2, three seeds each:
 # - td3, ddpg: SB3's own TD3 and DDPG as they are (zoo_configs/td3.yml, ddpg.yml: the paper's networks,
 #   noise, buffer and batch, SB3's learning rate 1e-3 for actor and critic, target networks).
@@ -87,6 +89,8 @@ variants:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, target_tau: 0.005}}
   mpqdpg-n2-avg1e-4-thrust0.08:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, noise_std: [0.08, 0.32]}}
+  mpqdpg-n2-avg1e-4-cubic:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001}, env_kwargs: {thrust_map: cubic}}
   td3: {algo: td3, conf: zoo_configs/td3.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   ddpg: {algo: ddpg, conf: zoo_configs/ddpg.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n4-avg1e-4:

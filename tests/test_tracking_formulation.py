@@ -165,6 +165,7 @@ def test_rt2_reference_velocity_feeds_forward():
         ({"observation": "tracking", "fine_scale": 0.0}, "fine_scale"),
         ({"observation": "tracking", "integral_time": -2.0}, "integral_time"),
         ({"integral_time": 10.0}, "integral_time"),  # a channel of the tracking observation only
+        ({"thrust_map": "quadratic"}, "thrust_map"),
     ],
 )
 def test_bad_formulation_arguments_name_themselves(kwargs, named):
@@ -227,3 +228,39 @@ def test_fine_and_integral_channels_by_hand():
         )
         obs, *_ = env.step(action)
         integral = a * integral + (1 - a) * (rt1(0.1 * (k + 1)) - env.state[:2])
+
+
+@pytest.mark.parametrize("thrust_bounds", [(-86.0, 86.0), (-20.0, 60.0), (0.0, 86.0)])
+def test_cubic_thrust_map_applies_the_cube_of_the_command_and_charges_the_thrust(thrust_bounds):
+    low, high = thrust_bounds
+    env = RemusTrackingEnv("RT1", thrust_bounds=thrust_bounds, thrust_map="cubic", **TRACKING)
+    plain = RemusTrackingEnv("RT1", thrust_bounds=thrust_bounds, **TRACKING)
+    for command in (0.5 * high, high, 2.0 * high, 0.5 * low, low, 0.0):
+        thrust = min(max(command, low), high)
+        thrust = high * (thrust / high) ** 3 if thrust >= 0 else low * (thrust / low) ** 3
+        env.reset(seed=3)
+        plain.reset(seed=3)
+        *_, info = env.step([command, 0.1])
+        *_, expected = plain.step([thrust, 0.1])
+        assert info["tau"][0] == pytest.approx(thrust, rel=1e-12, abs=1e-12)
+        assert info["paper_reward"] == pytest.approx(expected["paper_reward"], rel=1e-12)
+        np.testing.assert_allclose(info["state"], expected["state"], rtol=1e-12, atol=1e-12)
+        assert env.thrust_command(thrust) == pytest.approx(min(max(command, low), high), rel=1e-12, abs=1e-12)
+
+
+@pytest.mark.parametrize("name", ["RT1", "RT2"])
+def test_controllers_track_the_same_under_either_thrust_map(name):
+    from envs.controllers import make_controller
+    from sb3_mpqdpg.rollout import run_episodes
+
+    starts = [(seed, None) for seed in range(3)]
+    totals = {}
+    for thrust_map in ("linear", "cubic"):
+        env = RemusTrackingEnv(name, episode_steps=300, thrust_map=thrust_map, **TRACKING)
+        records = run_episodes(make_controller("los-pid", env), env, starts)  # side by side
+        records.append(run_episode(make_controller("pidnn", env), env, seed=0))  # one at a time
+        totals[thrust_map] = [record.total_reward for record in records]
+        thrusts = records[0].tau[:, 0]
+    # actions are float32 (SB3's): a command's rounding is three times the thrust's in the cube, ~2e-7 a step
+    np.testing.assert_allclose(totals["cubic"], totals["linear"], rtol=1e-6)
+    assert thrusts.max() > 1.0  # the cubic env received commands, the vehicle felt the controller's thrust

@@ -72,6 +72,7 @@ class TrackingController:
             self.reset()
         self._last_time = t
         action = np.clip(np.asarray(self.control(t, self.env.measured_state), dtype=np.float64), self.low, self.high)
+        action[0] = self.env.thrust_command(action[0])  # the env's thrust map (the paper's: the thrust itself)
         action = action.astype(np.float32)
         if np.ndim(observation) == 2:
             action = action[None]
@@ -163,6 +164,7 @@ class BatchedController:
             d, vd, ad = (np.repeat(x, len(clones), axis=0) for x in (d, vd, ad))
         states = np.stack([clone.env.measured_state for clone in clones])
         actions = np.clip(self.controller.control_many(t, states, d, vd, ad), self.controller.low, self.controller.high)
+        actions[:, 0] = clones[0].env.thrust_command(actions[:, 0])
         return actions.astype(np.float32)
 
     @staticmethod
