@@ -22,7 +22,9 @@ Prints, per controller: total reward (mean, std, best), RMS and max tracking err
 (mean |thrust|, mean |rudder|) and the time spent in saturation; writes that table to ``OUT/table.txt``,
 ``OUT/summary.csv`` (one row per episode, with eq. (15)'s tracking and effort parts of the cost and the error once
 the start's transient is over: its RMS, the mean lag behind the reference point and the mean cross-track offset;
-:meth:`sb3_mpqdpg.rollout.EpisodeRecord.settled`) and ``OUT/<env>.png``, the paper-style figure of every controller's first
+:meth:`sb3_mpqdpg.rollout.EpisodeRecord.settled`), ``OUT/phases.csv`` and ``OUT/phases.png`` (where along the episode
+the error is: per 10 s over all the starts, the RMS error, lag and offset and the tracking cost;
+:func:`sb3_mpqdpg.rollout.phases`) and ``OUT/<env>.png``, the paper-style figure of every controller's first
 episode in one set of panels (as Figs. 9-12).
 """
 
@@ -44,7 +46,7 @@ from envs.trajectories import PAPER_FIXED_START
 from sb3_mpqdpg.algorithms import ALGORITHM_NAMES, algorithm_class
 from sb3_mpqdpg.callbacks import episode_metrics
 from envs.controllers import CONTROLLERS, make_controller
-from sb3_mpqdpg.rollout import EpisodeRecord, plot_episodes, run_episodes
+from sb3_mpqdpg.rollout import EpisodeRecord, phases, plot_episodes, plot_phases, run_episodes
 
 
 #: the ``algo:`` prefixes of a saved model (no prefix: MPQDPG)
@@ -194,11 +196,18 @@ def evaluate(entries: list[str], env_id: str, episodes: int, seed: int, start: d
             writer = csv.DictWriter(f, fieldnames=list(rows[0]))
             writer.writeheader()
             writer.writerows(rows)
+        phase_rows = {name: phases(records) for name, records in results.items()}
+        with open(out / "phases.csv", "w", newline="") as f:
+            writer = csv.DictWriter(f, fieldnames=["controller", *next(iter(phase_rows.values()))[0]])
+            writer.writeheader()
+            writer.writerows({"controller": name, **row} for name, rows_ in phase_rows.items() for row in rows_)
         if plot:
+            plot_phases(phase_rows, out / "phases.png", title=f"{env_id}: error along the episode, {episodes} start(s)")
             figure = plot_episodes({name: recs[0] for name, recs in results.items()}, out / f"{env_id}.png",
                                    title=f"{env_id}: " + (f"first episode (seed {seed})" if start is None else "fixed start"))  # fmt: skip
             print(f"figure: {figure}")
-        print(f"per-episode results: {out / 'summary.csv'}; table: {out / 'table.txt'}")
+        print(f"per-episode results: {out / 'summary.csv'}; table: {out / 'table.txt'}; error by 10 s of the "
+              f"episode: {out / 'phases.csv'}")  # fmt: skip
     return results
 
 

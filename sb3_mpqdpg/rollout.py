@@ -62,6 +62,15 @@ class EpisodeRecord:
         """Eq. (15)'s effort term over the episode, sum_k tau_k' H tau_k: the total cost less its tracking part."""
         return -self.total_reward - self.tracking_cost
 
+    def along_cross(self) -> tuple[np.ndarray, np.ndarray]:
+        """Each step's error ``e_k`` in the reference's direction of travel over the step: the lag (along-track,
+        positive when the vehicle is behind its reference point) and the offset (cross-track, positive to the
+        left of the direction of travel), both ``[K]`` (m)."""
+        travel = np.diff(self.reference, axis=0)
+        travel /= np.maximum(np.linalg.norm(travel, axis=1, keepdims=True), 1e-12)
+        error = self.tracking_error  # p - p_d
+        return -np.sum(error * travel, axis=1), travel[:, 0] * error[:, 1] - travel[:, 1] * error[:, 0]
+
     def settled(self, after: float = SETTLING_TIME) -> dict[str, float]:
         """The error once the start's transient is over (steps with t_k >= ``after`` s), in the reference's
         direction of travel: ``settled_rms_error`` (m), ``lag`` (the mean along-track error, positive when the
@@ -70,13 +79,11 @@ class EpisodeRecord:
         keep = self.t[:-1] >= after
         if not keep.any():
             return {"settled_rms_error": math.nan, "lag": math.nan, "offset": math.nan}
-        travel = np.diff(self.reference, axis=0)[keep]  # [K', 2]
-        travel /= np.maximum(np.linalg.norm(travel, axis=1, keepdims=True), 1e-12)
-        error = self.tracking_error[keep]  # p - p_d
+        lag, offset = (part[keep] for part in self.along_cross())
         return {
-            "settled_rms_error": float(np.sqrt(np.mean(np.sum(error**2, axis=1)))),
-            "lag": float(-np.mean(np.sum(error * travel, axis=1))),
-            "offset": float(np.mean(travel[:, 0] * error[:, 1] - travel[:, 1] * error[:, 0])),
+            "settled_rms_error": float(np.sqrt(np.mean(np.sum(self.tracking_error[keep] ** 2, axis=1)))),
+            "lag": float(np.mean(lag)),
+            "offset": float(np.mean(offset)),
         }
 
     def summary(self) -> dict[str, float]:
@@ -171,6 +178,57 @@ def _side_by_side(controller: Any, batched: Any, envs: list[gym.Env], starts: li
                 still.append(i)
         active = still
     return [r.record() for r in recorders]
+
+
+def phases(records: list[EpisodeRecord], window: float = 10.0) -> list[dict[str, float]]:
+    """Where along the episode the error is: for each ``window`` seconds of time (t_k in [t0, t0 + window)),
+    over every step of ``records`` in it, the RMS error, the mean and RMS lag and offset
+    (:meth:`EpisodeRecord.along_cross`) and the tracking cost per episode (``sum e_k' e_k`` / episodes)."""
+    if not (isinstance(window, (int, float)) and math.isfinite(window) and window > 0):
+        raise ValueError(f"window must be a positive number of seconds, got {window!r}")
+    if not records:
+        raise ValueError("phases needs at least one episode")
+    t = np.concatenate([r.t[:-1] for r in records])
+    lag, offset = (np.concatenate(parts) for parts in zip(*(r.along_cross() for r in records), strict=True))
+    error2 = np.concatenate([r.error_norm**2 for r in records])
+    rows = []
+    for k in range(math.ceil((t.max() + 1e-9) / window)):
+        keep = (t >= k * window - 1e-9) & (t < (k + 1) * window - 1e-9)
+        if not keep.any():
+            continue
+        rows.append({"t_start": k * window, "t_end": (k + 1) * window,
+                     "rms_error": float(np.sqrt(np.mean(error2[keep]))),
+                     "lag": float(np.mean(lag[keep])), "rms_lag": float(np.sqrt(np.mean(lag[keep] ** 2))),
+                     "offset": float(np.mean(offset[keep])), "rms_offset": float(np.sqrt(np.mean(offset[keep] ** 2))),
+                     "tracking_cost": float(np.sum(error2[keep]) / len(records))})  # fmt: skip
+    return rows
+
+
+def plot_phases(rows: dict[str, list[dict[str, float]]], path: str | Path, title: str = "") -> Path:
+    """:func:`phases` of several controllers side by side: RMS lag and RMS offset against time (log scale)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.5), sharey=True)
+    for (name, phase), (color, style) in zip(rows.items(), line_styles(len(rows)), strict=True):
+        middle = [0.5 * (row["t_start"] + row["t_end"]) for row in phase]
+        for ax, key in zip(axes, ("rms_lag", "rms_offset"), strict=True):
+            ax.plot(middle, [row[key] for row in phase], color=color, ls=style, marker="o", ms=3, label=name)
+    axes[0].set(xlabel="t (s)", ylabel="RMS over the starts (m)", title="along-track error (lag)", yscale="log")
+    axes[1].set(xlabel="t (s)", title="cross-track error (offset)")
+    for ax in axes:
+        ax.grid(alpha=0.3, which="both")
+    axes[1].legend(fontsize=8)
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
 
 
 def line_styles(n: int) -> list[tuple[str, str]]:

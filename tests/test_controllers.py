@@ -1,5 +1,6 @@
 """Baseline controllers and the one evaluation path."""
 
+import csv
 import logging
 import math
 
@@ -180,6 +181,13 @@ def test_common_evaluation_path(tmp_path, capsys):
         row = next(line for line in table.splitlines() if line.startswith(name))
         assert float(row.split()[1]) == pytest.approx(np.mean([r.total_reward for r in records]), abs=0.05)
     assert (tmp_path / "RemusTracking-RT2-v0.png").stat().st_size > 10_000
+    # where along the episode: ten 10-s windows per controller, whose tracking costs add up to the episodes' mean
+    phases = list(csv.DictReader((tmp_path / "phases.csv").open()))
+    assert [row["controller"] for row in phases] == ["los-pid"] * 10 + ["rbf-nn"] * 10
+    for name, records in results.items():
+        total = sum(float(row["tracking_cost"]) for row in phases if row["controller"] == name)
+        assert total == pytest.approx(np.mean([r.tracking_cost for r in records]), rel=1e-9)
+    assert (tmp_path / "phases.png").stat().st_size > 10_000
     # the same starts for every controller
     np.testing.assert_array_equal(results["los-pid"][1].state[0], results["rbf-nn"][1].state[0])
 

@@ -122,6 +122,17 @@ def test_an_episode_splits_its_cost_and_measures_its_error_once_settled():
     assert record.settled(after=0.0)["offset"] == pytest.approx((4 * -3.0 + 6 * 0.2) / 10, rel=1e-12)
     assert all(math.isnan(v) for v in record.settled(after=50.0).values())  # ended before it settled
     assert record.summary()["lag"] == pytest.approx(0.1)
+    # the same error by 20-s window, over two episodes (the same one twice): 3 m right, then 0.1 m behind, 0.2 m left
+    from sb3_mpqdpg.rollout import phases
+
+    rows = phases([record, record], window=20.0)
+    assert [(row["t_start"], row["t_end"]) for row in rows] == [(0.0, 20.0), (20.0, 40.0), (40.0, 60.0)]
+    assert rows[0] == pytest.approx({"t_start": 0.0, "t_end": 20.0, "rms_error": 3.0, "lag": 0.0, "rms_lag": 0.0,
+                                     "offset": -3.0, "rms_offset": 3.0, "tracking_cost": 36.0}, abs=1e-12)  # fmt: skip
+    assert rows[2] == pytest.approx({"t_start": 40.0, "t_end": 60.0, "rms_error": math.sqrt(0.05), "lag": 0.1,
+                                     "rms_lag": 0.1, "offset": 0.2, "rms_offset": 0.2, "tracking_cost": 0.1}, rel=1e-12)  # fmt: skip
+    with pytest.raises(ValueError, match="window"):
+        phases([record], window=0.0)
     # an episode's parts add up to eq. (15)'s total, as the env's info reports them step by step
     env = RemusTrackingEnv("RT1", episode_steps=200)
     env.reset(seed=3)
