@@ -211,7 +211,7 @@ def plot_phases(rows: dict[str, list[dict[str, float]]], path: str | Path, title
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, 2, figsize=(12, 4.5), sharey=True)
+    fig, axes = plt.subplots(1, 2, figsize=(12, 5), sharey=True)
     for (name, phase), (color, style) in zip(rows.items(), line_styles(len(rows)), strict=True):
         middle = [0.5 * (row["t_start"] + row["t_end"]) for row in phase]
         for ax, key in zip(axes, ("rms_lag", "rms_offset"), strict=True):
@@ -220,10 +220,12 @@ def plot_phases(rows: dict[str, list[dict[str, float]]], path: str | Path, title
     axes[1].set(xlabel="t (s)", title="cross-track error (offset)")
     for ax in axes:
         ax.grid(alpha=0.3, which="both")
-    axes[1].legend(fontsize=8)
+    handles, labels = axes[0].get_legend_handles_labels()
+    ncol = min(4, len(labels))
+    fig.legend(handles, labels, loc="lower center", ncol=ncol, fontsize=9, frameon=False)
     if title:
         fig.suptitle(title)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.03 + 0.05 * -(-len(labels) // ncol), 1, 1))
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=100)
