@@ -46,7 +46,8 @@
 #   rudder's at the paper's 0.32. The published agent's settled error on RT1 is along-track (a lag growing to
 #   0.44 m as the reference slows to 0.9 m/s; cross-track as LOS-PID's), and it needs 1-7 N of the 86 N thrust
 #   range where the paper's noise has a stationary std of 50 N: the buffer holds little of the thrust near
-#   the one that keeps pace.
+#   the one that keeps pace. Carried on to 300 episodes (the stretch goal's budget): its evaluations over
+#   episodes 130-150 were its steadiest, -200 to -229 on both seeds.
 # - avg1e-4-cubic: the env's thrust_map="cubic" (ours): the thrust is 86 (c / 86)^3 of the first action c, so
 #   the policy's output and its noise move the thrust 2-6 times more finely at 1-7 N (docs/environment.md).
 # The comparison under the same formulation (env options), RT1 and RT2, three seeds each:
@@ -88,7 +89,7 @@ variants:
   mpqdpg-n2-avg1e-4-target0.005:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, target_tau: 0.005}}
   mpqdpg-n2-avg1e-4-thrust0.08:
-    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, noise_std: [0.08, 0.32]}}
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, noise_std: [0.08, 0.32]}, episodes: 300}
   mpqdpg-n2-avg1e-4-cubic:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001}, env_kwargs: {thrust_map: cubic}}
   td3: {algo: td3, conf: zoo_configs/td3.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
