@@ -50,6 +50,8 @@
 #   episodes 130-150 were its steadiest, -200 to -229 on both seeds.
 # - avg1e-4-cubic: the env's thrust_map="cubic" (ours): the thrust is 86 (c / 86)^3 of the first action c, so
 #   the policy's output and its noise move the thrust 2-6 times more finely at 1-7 N (docs/environment.md).
+# - avg1e-4-ln: layer normalisation in the critics' hidden layers (policy_kwargs critic_layer_norm, ours), a
+#   stabiliser of critics without target networks, against evaluations that swing.
 # The comparison under the same formulation (env options), RT1 and RT2, three seeds each:
 # - td3, ddpg: SB3's own TD3 and DDPG as they are (zoo_configs/td3.yml, ddpg.yml: the paper's networks,
 #   noise, buffer and batch, SB3's learning rate 1e-3 for actor and critic, target networks).
@@ -92,6 +94,8 @@ variants:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, noise_std: [0.08, 0.32]}, episodes: 300}
   mpqdpg-n2-avg1e-4-cubic:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001}, env_kwargs: {thrust_map: cubic}}
+  mpqdpg-n2-avg1e-4-ln:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, policy_kwargs: "dict(net_arch=[400, 300], critic_layer_norm=True)"}}
   td3: {algo: td3, conf: zoo_configs/td3.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   ddpg: {algo: ddpg, conf: zoo_configs/ddpg.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n4-avg1e-4:

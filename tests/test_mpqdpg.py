@@ -147,9 +147,9 @@ def one_step(model, batch_size):
     return before, after, c
 
 
-@pytest.mark.parametrize("selection", ["eabe", "random"])
-def test_one_gradient_step_changes_exactly_one_critic_and_one_actor(selection):
-    model = make(n=3, m=4, seed=1, critic_selection=selection)
+@pytest.mark.parametrize(("selection", "layer_norm"), [("eabe", False), ("random", False), ("eabe", True)])
+def test_one_gradient_step_changes_exactly_one_critic_and_one_actor(selection, layer_norm):
+    model = make(n=3, m=4, seed=1, critic_selection=selection, policy_kwargs={**TINY, "critic_layer_norm": layer_norm})
     model.learn(300)  # every member has Adam moments and weight decay by now
     for _ in range(5):
         before, after, c = one_step(model, batch_size=32)
@@ -246,10 +246,11 @@ def test_predict_is_the_mean_of_the_actors_and_there_are_no_targets():
     assert not hasattr(model, "actor_target") and not hasattr(model, "critic_target")
 
 
-@pytest.mark.parametrize("bounding", ["tanh", "inverting-gradients"])
-def test_batched_ensemble_equals_its_members(bounding):
-    model = make(n=3, m=4, seed=0, policy_kwargs=dict(net_arch=[7, 6, 5]), action_bounding=bounding)
-    set_fixed_weights(model, 1)  # large weights: outputs well past the bounds
+@pytest.mark.parametrize(("bounding", "layer_norm"), [("tanh", False), ("inverting-gradients", False), ("tanh", True)])
+def test_batched_ensemble_equals_its_members(bounding, layer_norm):
+    model = make(n=3, m=4, seed=0, policy_kwargs=dict(net_arch=[7, 6, 5], critic_layer_norm=layer_norm),
+                 action_bounding=bounding)  # fmt: skip
+    set_fixed_weights(model, 1)  # large weights (layer norms' gains and biases too): outputs well past the bounds
     obs = th.rand(11, 10) * 2 - 1
     acts = th.rand(3, 11, 2) * 2 - 1
     all_actions = model.actor(obs)
@@ -265,6 +266,29 @@ def test_batched_ensemble_equals_its_members(bounding):
         th.testing.assert_close(one_q[j], member(obs, acts[0]).squeeze(1))
         for i in range(3):
             th.testing.assert_close(all_q[j, i], member(obs, acts[i]).squeeze(1))
+
+
+def test_critics_with_layer_norm_ignore_the_scale_of_their_layers_and_keep_their_gains_out_of_l2(tmp_path):
+    model = make(n=2, m=2, seed=0, policy_kwargs=dict(net_arch=[7, 6], critic_layer_norm=True))
+    set_fixed_weights(model, 2)
+    obs, acts = th.rand(5, 10) * 2 - 1, th.rand(5, 2) * 2 - 1
+    q = model.critic(obs, acts)
+    with th.no_grad():  # every hidden pre-activation normalised: the first layer's scale does not reach Q
+        for member in model.critic.members:
+            member.layers[0].weight.mul_(10.0)
+            member.layers[0].bias.mul_(10.0)
+    th.testing.assert_close(model.critic(obs, acts), q)
+    plain = make(n=2, m=2, seed=0, policy_kwargs=dict(net_arch=[7, 6]))
+    set_fixed_weights(plain, 2)
+    assert not th.allclose(plain.critic(obs, acts), q)
+    for optimizer, member in zip(model.policy.critic_optimizers, model.critic.members, strict=True):
+        decays = {id(p): group["weight_decay"] for group in optimizer.param_groups for p in group["params"]}
+        assert all(decays[id(p)] == 1e-2 for p in member.layers.parameters())
+        assert all(decays[id(p)] == 0.0 for p in member.norms.parameters())
+    model.save(tmp_path / "ln")
+    loaded = MPQDPG.load(tmp_path / "ln", device="cpu")
+    assert loaded.policy.critic_layer_norm and loaded.critic.members[0].norms is not None
+    th.testing.assert_close(loaded.critic(obs, acts), q)
 
 
 def test_paper_architecture_and_initialisation():
@@ -492,6 +516,7 @@ def test_action_bounding_survives_save_and_load(tmp_path):
         ({"n_critics": 1}, "n_critics"),
         ({"critic_selection": "worst"}, "critic_selection"),
         ({"action_noise": "gaussian"}, "action_noise"),
+        ({"policy_kwargs": {"critic_layer_norm": "yes"}}, "critic_layer_norm"),
     ],
 )
 def test_bad_arguments(kwargs, name):

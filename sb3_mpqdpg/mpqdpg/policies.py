@@ -137,25 +137,31 @@ class CriticNet(nn.Module):
     """One critic Q_omega_j(s, a): the action enters at the second linear layer (Fig. 3b, Appendix B).
 
     The second layer's weight is ``[W_h | W_a]``; it is applied as ``W_h h1 + W_a a + b`` so that
-    a gradient with respect to the action never pays for the ``W_h h1`` product.
+    a gradient with respect to the action never pays for the ``W_h h1`` product. With ``layer_norm`` (ours)
+    every hidden layer's pre-activation is layer-normalised, with a learned gain and bias (``norms``).
     """
 
-    def __init__(self, features_dim: int, action_dim: int, net_arch: list[int], activation_fn: type[nn.Module]):
+    def __init__(self, features_dim: int, action_dim: int, net_arch: list[int], activation_fn: type[nn.Module],
+                 layer_norm: bool = False):  # fmt: skip
         super().__init__()
         sizes = [features_dim, *net_arch, 1]
         in_sizes = list(sizes[:-1])
         in_sizes[1] += action_dim
         self.layers = nn.ModuleList(nn.Linear(i, o) for i, o in zip(in_sizes, sizes[1:], strict=True))
+        self.norms = nn.ModuleList(nn.LayerNorm(size) for size in net_arch) if layer_norm else None
         self.activation = activation_fn()
         self.hidden_dim = sizes[1]
         _paper_init(self.layers)
 
+    def _hidden(self, i: int, z: th.Tensor) -> th.Tensor:
+        return self.activation(z if self.norms is None else self.norms[i](z))
+
     def forward(self, features: th.Tensor, actions: th.Tensor) -> th.Tensor:
-        h = self.activation(self.layers[0](features))
+        h = self._hidden(0, self.layers[0](features))
         w = self.layers[1].weight
         z = F.linear(h, w[:, : self.hidden_dim], self.layers[1].bias) + F.linear(actions, w[:, self.hidden_dim :])
-        for layer in self.layers[2:]:
-            z = layer(self.activation(z))
+        for i, layer in enumerate(self.layers[2:], start=1):
+            z = layer(self._hidden(i, z))
         return z
 
 
@@ -226,11 +232,20 @@ class CriticEnsemble(_Ensemble):
         :return: ``[m, B]`` or ``[m, n, B]``. The expensive ``W_h h1`` product is computed once per
             critic and shared by all n candidates: the action only enters through ``W_a a``.
         """
-        ws = self.stacked()
+        stacked = self.stacked()
         m = len(self)
+        n_linear = 2 * len(self.members[0].layers)
+        ws, norms = stacked[:n_linear], stacked[n_linear:]  # linear layers' [w, b, ...]; layer norms' [gain, bias, ...]
+
+        def hidden(i: int, z: th.Tensor) -> th.Tensor:  # layer i's activation (after its layer norm)
+            if norms:
+                z = F.layer_norm(z, z.shape[-1:], eps=self.members[0].norms[i].eps)
+                z = th.addcmul(norms[2 * i + 1].unsqueeze(1), z, norms[2 * i].unsqueeze(1))
+            return self._act(z)
+
         hidden_dim = self.members[0].hidden_dim
         x = features.unsqueeze(0).expand(m, *features.shape)  # [m, B, in]
-        h = self._act(th.baddbmm(ws[1].unsqueeze(1), x, ws[0].transpose(1, 2)))  # [m, B, h1]
+        h = hidden(0, th.baddbmm(ws[1].unsqueeze(1), x, ws[0].transpose(1, 2)))  # [m, B, h1]
         w_h, w_a = ws[2][:, :, :hidden_dim], ws[2][:, :, hidden_dim:]
         z = th.baddbmm(ws[3].unsqueeze(1), h, w_h.transpose(1, 2))  # [m, B, h2]: W_h h1 + b, once per critic
         if actions.dim() == 2:
@@ -243,7 +258,7 @@ class CriticEnsemble(_Ensemble):
             a = actions.reshape(1, n * batch, -1).expand(m, n * batch, actions.shape[-1])  # [m, n*B, act]
         z = z.baddbmm_(a, w_a.transpose(1, 2))  # + W_a a
         for i in range(2, len(ws) // 2):
-            z = th.baddbmm(ws[2 * i + 1].unsqueeze(1), self._act(z), ws[2 * i].transpose(1, 2))
+            z = th.baddbmm(ws[2 * i + 1].unsqueeze(1), hidden(i - 1, z), ws[2 * i].transpose(1, 2))
         return z.reshape(lead)
 
 
@@ -280,6 +295,8 @@ class MPQDPGPolicy(BasePolicy):
     :param target_tau: *ours*, None (the paper: no target networks) or a Polyak rate tau in (0, 1]: keep target
         copies of every actor and critic (``actor_target``, ``critic_target``), moved towards them by
         :meth:`update_targets` after each gradient step, from which the algorithm computes its bootstrap values
+    :param critic_layer_norm: *ours*, False (the paper) or True: layer normalisation of every hidden
+        pre-activation of the critics, its gains and biases outside ``critic_weight_decay``
     """
 
     actor: ActorEnsemble
@@ -304,6 +321,7 @@ class MPQDPGPolicy(BasePolicy):
         optimizer_kwargs: dict[str, Any] | None = None,
         actor_averaging: float | None = None,
         target_tau: float | None = None,
+        critic_layer_norm: bool = False,
     ):
         super().__init__(
             observation_space,
@@ -338,6 +356,9 @@ class MPQDPGPolicy(BasePolicy):
         self.actor_lr_schedule = actor_lr_schedule
         self.actor_averaging = check_actor_averaging(actor_averaging)
         self.target_tau = check_target_tau(target_tau)
+        if not isinstance(critic_layer_norm, bool):
+            raise ValueError(f"critic_layer_norm must be True or False, got {critic_layer_norm!r}")
+        self.critic_layer_norm = critic_layer_norm
         self._build(lr_schedule, actor_lr_schedule or lr_schedule, actor_arch, critic_arch)
 
     def _build(
@@ -355,7 +376,10 @@ class MPQDPGPolicy(BasePolicy):
 
         def critics() -> CriticEnsemble:
             return CriticEnsemble(
-                [CriticNet(features_dim, action_dim, critic_arch, self.activation_fn) for _ in range(self.n_critics)]
+                [
+                    CriticNet(features_dim, action_dim, critic_arch, self.activation_fn, self.critic_layer_norm)
+                    for _ in range(self.n_critics)
+                ]
             )
 
         def frozen_copy(copy: _Ensemble, of: _Ensemble) -> _Ensemble:
@@ -384,7 +408,10 @@ class MPQDPGPolicy(BasePolicy):
         self.critic_optimizers = []
         critic_kwargs = {"weight_decay": self.critic_weight_decay, **self.optimizer_kwargs}
         for j, member in enumerate(self.critic.members):
-            optimizer = self.optimizer_class(member.parameters(), lr=lr_schedule(1), **critic_kwargs)
+            groups = [{"params": list(member.layers.parameters())}]
+            if member.norms is not None:  # the paper's L2 is on the critics' weights; layer norms' gains stay out
+                groups.append({"params": list(member.norms.parameters()), "weight_decay": 0.0})
+            optimizer = self.optimizer_class(groups, lr=lr_schedule(1), **critic_kwargs)
             setattr(self, f"critic_optimizer_{j}", optimizer)
             self.critic_optimizers.append(optimizer)
 
@@ -407,6 +434,7 @@ class MPQDPGPolicy(BasePolicy):
                 optimizer_kwargs=self.optimizer_kwargs,
                 actor_averaging=self.actor_averaging,
                 target_tau=self.target_tau,
+                critic_layer_norm=self.critic_layer_norm,
             )
         )
         return data
@@ -462,7 +490,7 @@ class MPQDPGPolicy(BasePolicy):
 
 #: Module types whose forward pass does not depend on train/eval mode.
 _MODE_FREE = (
-    nn.Linear, nn.ModuleList, nn.Flatten, nn.Identity, nn.ReLU, nn.Tanh, nn.ELU, nn.LeakyReLU, nn.SiLU, nn.GELU,
+    nn.Linear, nn.LayerNorm, nn.ModuleList, nn.Flatten, nn.Identity, nn.ReLU, nn.Tanh, nn.ELU, nn.LeakyReLU, nn.SiLU, nn.GELU,
     ActorNet, CriticNet, ActorEnsemble, CriticEnsemble, FlattenExtractor,
 )  # fmt: skip
 
