@@ -6,6 +6,8 @@
 - :class:`TrackingEvalCallback`: every ``eval_freq`` steps, one deterministic episode (no noise)
   from a fixed start: the same figures under ``eval_tracking/*`` and a figure of the vehicle's path
   against the reference (``eval_tracking/trajectory``, SB3's ``Figure``).
+- :class:`BestTrackingCallback`: every ``eval_freq`` steps, the deterministic policy on a set of seeded
+  starts side by side, and the best policy so far saved (as SB3's ``EvalCallback`` keeps ``best_model.zip``).
 
 Both read only what the env puts in ``info`` (``tracking_error``, ``tau``); they know nothing of
 the algorithm.
@@ -13,6 +15,8 @@ the algorithm.
 
 from __future__ import annotations
 
+import json
+from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
@@ -21,7 +25,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.logger import Figure, TensorBoardOutputFormat
 
 from envs.trajectories import PAPER_FIXED_START
-from sb3_mpqdpg.rollout import EpisodeRecord, run_episode
+from sb3_mpqdpg.rollout import EpisodeRecord, run_episode, run_episodes
 
 #: A value within this relative distance of its bound counts as saturated (float32 action bounds).
 SATURATION_RTOL = 1e-6
@@ -154,6 +158,72 @@ class TrackingEvalCallback(BaseCallback):
         ax.set(xlabel="x (m)", ylabel="y (m)", title=f"{self.num_timesteps} steps: RMS error {record.rms_error:.2f} m")
         ax.legend(loc="upper right")
         return fig
+
+    def _on_training_end(self) -> None:
+        self.eval_env.close()
+
+
+class BestTrackingCallback(BaseCallback):
+    """Every ``eval_freq`` steps, the deterministic policy on the starts ``reset(seed=s)`` for s in ``seeds``, run
+    side by side (:func:`sb3_mpqdpg.rollout.run_episodes`); the model is saved to ``save_path`` whenever their mean
+    total reward (eq. 15's, whatever the training reward) is the best so far.
+
+    The best mean and its step are kept in ``<save_path>.json`` beside the model, so a resumed run (the same
+    ``save_path``) goes on comparing with the best policy before it. Logged: ``eval_tracking/mean_reward``,
+    ``eval_tracking/best_mean_reward``.
+
+    :param eval_freq: evaluate every this many calls of the callback (env steps per env)
+    :param seeds: the starts' seeds (e.g. ``range(100, 120)``)
+    :param save_path: where the best model goes (``.zip`` added by SB3 if missing)
+    :param env_id: the env to evaluate on; by default the training env's id and keyword arguments
+    :param env_kwargs: keyword arguments for ``gym.make(env_id)``
+    """
+
+    def __init__(self, eval_freq: int, seeds: list[int] | range, save_path: str | Path, env_id: str | None = None,
+                 env_kwargs: dict | None = None, verbose: int = 0):  # fmt: skip
+        super().__init__(verbose)
+        if eval_freq < 1:
+            raise ValueError(f"eval_freq must be >= 1, got {eval_freq}")
+        self.seeds = [int(seed) for seed in seeds]
+        if not self.seeds:
+            raise ValueError("seeds must name at least one start")
+        self.eval_freq = eval_freq
+        self.save_path = Path(save_path if str(save_path).endswith(".zip") else f"{save_path}.zip")
+        self.env_id, self.env_kwargs = env_id, dict(env_kwargs or {})
+        self.record_path = self.save_path.with_suffix(".json")
+        self.best_mean_reward, self.best_timesteps = -np.inf, None
+        if self.record_path.exists():
+            kept = json.loads(self.record_path.read_text())
+            self.best_mean_reward, self.best_timesteps = float(kept["mean_reward"]), int(kept["timesteps"])
+
+    def _init_callback(self) -> None:
+        if self.env_id is None:
+            spec = self.training_env.get_attr("spec")[0]
+            if spec is None:
+                raise ValueError("BestTrackingCallback needs env_id: the training env has no registered spec")
+            self.env_id, self.env_kwargs = spec.id, {**spec.kwargs, **self.env_kwargs}
+        self.eval_env = gym.make(self.env_id, **self.env_kwargs)
+        self.save_path.parent.mkdir(parents=True, exist_ok=True)
+
+    def _on_step(self) -> bool:
+        if self.n_calls % self.eval_freq == 0:
+            self.evaluate()
+        return True
+
+    def evaluate(self) -> float:
+        records = run_episodes(self.model, self.eval_env, [(seed, None) for seed in self.seeds])
+        mean = float(np.mean([record.total_reward for record in records]))
+        if mean > self.best_mean_reward:
+            self.best_mean_reward, self.best_timesteps = mean, int(self.num_timesteps)
+            self.model.save(self.save_path)
+            self.record_path.write_text(json.dumps({"mean_reward": mean, "timesteps": self.best_timesteps,
+                                                    "seeds": self.seeds}, indent=1))  # fmt: skip
+        self.logger.record("eval_tracking/mean_reward", mean)
+        self.logger.record("eval_tracking/best_mean_reward", self.best_mean_reward)
+        if self.verbose:
+            print(f"eval at {self.num_timesteps} steps: mean total reward {mean:.1f} over {len(self.seeds)} starts "
+                  f"(best {self.best_mean_reward:.1f} at {self.best_timesteps} steps)")  # fmt: skip
+        return mean
 
     def _on_training_end(self) -> None:
         self.eval_env.close()

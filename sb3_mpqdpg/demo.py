@@ -2,6 +2,7 @@
 
     python -m sb3_mpqdpg.demo [--timesteps 150000] [--trajectory RT1] [--conf zoo_configs/mpqdpg_tracking.yml]
                               [--n-actors 2] [--n-critics 2] [--out demo_output] [--seed 0] [--threads 1] [--resume]
+                              [--select-every 10000] [--select-starts 20]
     python -m sb3_mpqdpg.demo --replay [--trajectory RT1] [--agents trained_agents] [--algo mpqdpg] [--exp-id 1]   # make demo MODE=replay
 
 ``--replay`` trains nothing: it loads the MPQ-DPG agent published in ``trained_agents/`` for the
@@ -18,6 +19,13 @@ episode from the paper's fixed start (eta = [16, -1, pi/3], phi = [1, 0.1, 0] on
 the paper's start region on RT2), prints its total reward and RMS tracking error and writes
 ``OUT/demo_<trajectory>.png``: path against reference, tracking error, thrust and rudder over time.
 
+Every ``--select-every`` steps (10 000: ten episodes; 0: never) the deterministic policy also runs from
+``--select-starts`` random starts, ``reset(seed=100..)`` (not the fixed start, nor the comparison tables' seeds
+0-19), and the best policy by their mean total reward is kept as ``OUT/mpqdpg_<trajectory>_best.zip``
+(:class:`sb3_mpqdpg.callbacks.BestTrackingCallback`, as rl_zoo3 keeps ``best_model.zip``); the demo runs it from
+the fixed start too, draws it beside the final policy, and returns its summary (with the final policy's total
+as ``final_total_reward``).
+
 The default budget (150 000 steps, 150 episodes) takes 15-20 minutes on one CPU core (130-190
 steps/s, measured on two machines); the paper trains for 1 500 000 steps (``--timesteps 1500000``). A run is checkpointed every
 ``--checkpoint-freq`` steps and a second run with ``--resume`` continues from the last checkpoint.
@@ -26,8 +34,10 @@ steps/s, measured on two machines); the paper trains for 1 500 000 steps (``--ti
 from __future__ import annotations
 
 import argparse
+import json
 import time
 from pathlib import Path
+from typing import Any
 
 import gymnasium as gym
 import torch as th
@@ -36,8 +46,12 @@ import yaml
 import sb3_mpqdpg  # noqa: F401  (registers the env ids)
 from envs.trajectories import FIXED_STARTS
 from sb3_mpqdpg import MPQDPG
+from sb3_mpqdpg.callbacks import BestTrackingCallback
 from sb3_mpqdpg.common.checkpoint import StepCheckpointCallback
-from sb3_mpqdpg.rollout import plot_episodes, run_episode
+from sb3_mpqdpg.rollout import EpisodeRecord, plot_episodes, run_episode
+
+#: the first seed of the starts that select the best policy (``--select-starts`` of them): not the comparison's 0-19
+SELECTION_SEED = 100
 
 DEFAULT_CONF = Path(__file__).resolve().parents[1] / "zoo_configs" / "mpqdpg_tracking.yml"
 
@@ -57,6 +71,9 @@ def parse_args(argv=None) -> argparse.Namespace:
     parser.add_argument("--out", default="demo_output", help="output folder")
     parser.add_argument("--checkpoint-freq", type=int, default=20_000)
     parser.add_argument("--resume", action="store_true", help="continue from the last checkpoint in OUT")
+    parser.add_argument("--select-every", type=int, default=10_000,
+                        help="steps between evaluations on --select-starts starts that keep the best policy (0: none)")  # fmt: skip
+    parser.add_argument("--select-starts", type=int, default=20, help="random starts of those evaluations (default 20)")
     parser.add_argument("--replay", action="store_true", help="replay the published agent instead of training")
     parser.add_argument("--algo", default="mpqdpg",
                         help="--replay: whose published agent (default mpqdpg; ddpg_paper: the paper-faithful DDPG baseline; "
@@ -75,21 +92,29 @@ def parse_args(argv=None) -> argparse.Namespace:
         parser.error("--threads must be >= 1")
     if args.exp_id < 1:
         parser.error("--exp-id must be >= 1")
+    if args.select_every < 0:
+        parser.error("--select-every must be >= 0 (0: no selection)")
+    if args.select_starts < 1:
+        parser.error("--select-starts must be >= 1")
     if not args.replay and not Path(args.conf).exists():
         parser.error(f"--conf: no zoo config {args.conf}")
     return args
 
 
-def evaluate_and_plot(model, env_id: str, trajectory: str, seed: int, label: str, figure_path: Path, title: str,
-                      env_kwargs: dict | None = None):  # fmt: skip
-    """One deterministic episode from the trajectory's fixed start: print the figures, draw the panels."""
-    record = run_episode(model, gym.make(env_id, **(env_kwargs or {})), seed=seed, options=FIXED_STARTS[trajectory])
-    figure = plot_episodes({label: record}, figure_path, title=title)
-    print(f"evaluation episode from the fixed start: total reward {record.total_reward:.1f}, "
-          f"RMS tracking error {record.rms_error:.2f} m, max {record.max_error:.2f} m"
-          + (" (diverged)" if record.diverged else ""))  # fmt: skip
+def evaluate_and_plot(models: dict[str, Any], env_id: str, trajectory: str, seed: int, figure_path: Path, title: str,
+                      env_kwargs: dict | None = None) -> dict[str, EpisodeRecord]:  # fmt: skip
+    """One deterministic episode of each of ``models`` (by label) from the trajectory's fixed start: print the
+    figures, draw the panels (all in one figure)."""
+    records = {}
+    for label, model in models.items():
+        record = run_episode(model, gym.make(env_id, **(env_kwargs or {})), seed=seed, options=FIXED_STARTS[trajectory])
+        print(f"{label}, from the fixed start: total reward {record.total_reward:.1f}, "
+              f"RMS tracking error {record.rms_error:.2f} m, max {record.max_error:.2f} m"
+              + (" (diverged)" if record.diverged else ""))  # fmt: skip
+        records[label] = record
+    figure = plot_episodes(records, figure_path, title=title)
     print(f"figure: {figure}")
-    return record
+    return records
 
 
 def replay(args: argparse.Namespace, out: Path) -> dict[str, float]:
@@ -112,10 +137,10 @@ def replay(args: argparse.Namespace, out: Path) -> dict[str, float]:
     who = "published agent" if kind == "published" else f"agent kept beside the published one, experiment id {args.exp_id}"
     print(f"replaying {path} ({who})" + (f": {source['variant']} of spec {source['spec']!r}, seed {source['seed']}, "
                                   f"after {source['episode']} training episodes" if source else ""))  # fmt: skip
-    record = evaluate_and_plot(model, env_id, args.trajectory, args.seed, source.get("variant", algo),
-                               out / f"replay_{args.trajectory}.png",
-                               f"{env_id}: {who} ({path.parents[1].name}), deterministic policy, fixed start",
-                               env_kwargs)  # fmt: skip
+    (record,) = evaluate_and_plot({source.get("variant", algo): model}, env_id, args.trajectory, args.seed,
+                                  out / f"replay_{args.trajectory}.png",
+                                  f"{env_id}: {who} ({path.parents[1].name}), deterministic policy, fixed start",
+                                  env_kwargs).values()  # fmt: skip
     return record.summary()
 
 
@@ -147,9 +172,16 @@ def main(argv=None) -> dict[str, float]:
                        verbose=0, **params)  # fmt: skip
     remaining = args.timesteps - model.num_timesteps
     start = time.perf_counter()
+    best_path = out / f"mpqdpg_{args.trajectory}_best.zip"
+    if not args.resume:  # a new run's selection starts afresh
+        best_path.unlink(missing_ok=True)
+        best_path.with_suffix(".json").unlink(missing_ok=True)
     if remaining > 0:
-        checkpoint = StepCheckpointCallback(args.checkpoint_freq, str(checkpoints), name_prefix="mpqdpg")
-        model.learn(remaining, callback=checkpoint, progress_bar=True, reset_num_timesteps=not args.resume,
+        callbacks = [StepCheckpointCallback(args.checkpoint_freq, str(checkpoints), name_prefix="mpqdpg")]
+        if args.select_every:
+            seeds = range(SELECTION_SEED, SELECTION_SEED + args.select_starts)
+            callbacks.append(BestTrackingCallback(args.select_every, seeds, best_path, env_id, env_kwargs))
+        model.learn(remaining, callback=callbacks, progress_bar=True, reset_num_timesteps=not args.resume,
                     tb_log_name=f"MPQDPG_{args.trajectory}")  # fmt: skip
     train_s = time.perf_counter() - start
     model_path = out / f"mpqdpg_{args.trajectory}.zip"
@@ -158,12 +190,23 @@ def main(argv=None) -> dict[str, float]:
     (out / model_path.stem / "args.yml").write_text(yaml.safe_dump({"env_kwargs": env_kwargs or None}))
 
     print(f"trained {model.num_timesteps} steps in {train_s / 60:.1f} min; model saved to {model_path}")
-    record = evaluate_and_plot(model, env_id, args.trajectory, args.seed, f"MPQ-DPG n={model.n_actors}, m={model.n_critics}",
-                               out / f"demo_{args.trajectory}.png",
-                               f"{env_id} after {model.num_timesteps} training steps (deterministic policy, fixed start)",
-                               env_kwargs)  # fmt: skip
+    name = f"MPQ-DPG n={model.n_actors}, m={model.n_critics}"
+    models = {f"{name}, final ({model.num_timesteps} steps)": model}
+    best = None
+    if best_path.exists():
+        best = json.loads(best_path.with_suffix(".json").read_text())
+        (best_path.parent / best_path.stem).mkdir(exist_ok=True)
+        (best_path.parent / best_path.stem / "args.yml").write_text(yaml.safe_dump({"env_kwargs": env_kwargs or None}))
+        print(f"best policy of the evaluations on {len(best['seeds'])} random starts: {best['mean_reward']:.1f} at "
+              f"{best['timesteps']} steps, saved to {best_path}")  # fmt: skip
+        models[f"{name}, best of the evaluations ({best['timesteps']} steps)"] = MPQDPG.load(best_path, device="cpu")
+    records = evaluate_and_plot(models, env_id, args.trajectory, args.seed, out / f"demo_{args.trajectory}.png",
+                                f"{env_id} (deterministic policy, fixed start)", env_kwargs)  # fmt: skip
     print(f"TensorBoard: tensorboard --logdir {out / 'tensorboard'}")
-    return record.summary()
+    final, *selected = records.values()
+    if not selected:
+        return final.summary()
+    return {**selected[0].summary(), "final_total_reward": final.total_reward, "selected_at": best["timesteps"]}
 
 
 if __name__ == "__main__":

@@ -2,13 +2,16 @@
 
 from pathlib import Path
 
+import gymnasium as gym
 import numpy as np
+import pytest
 import torch as th
 import yaml
 
 from sb3_mpqdpg import MPQDPG
 from sb3_mpqdpg.demo import main
 from sb3_mpqdpg.evaluate import saved_env_kwargs
+from sb3_mpqdpg.rollout import run_episodes
 
 PAPER_CONF = str(Path(__file__).resolve().parents[1] / "zoo_configs" / "mpqdpg.yml")
 
@@ -48,3 +51,22 @@ def test_demo_with_the_paper_config_trains_on_the_paper_formulation(tmp_path):
     model = MPQDPG.load(tmp_path / "mpqdpg_RT1.zip")
     assert model.observation_space.shape == (10,) and model.n_actors == 3 and model.n_critics == 2
     assert yaml.safe_load((tmp_path / "mpqdpg_RT1" / "args.yml").read_text()) == {"env_kwargs": None}
+
+
+def test_demo_keeps_the_best_policy_of_its_evaluations_and_returns_it(tmp_path):
+    summary = main(["--timesteps", "300", "--out", str(tmp_path), "--select-every", "100", "--select-starts", "2"])
+    best = yaml.safe_load((tmp_path / "mpqdpg_RT1_best.json").read_text())
+    assert best["seeds"] == [100, 101] and best["timesteps"] in (100, 200, 300) and summary["selected_at"] == best["timesteps"]
+    kept = MPQDPG.load(tmp_path / "mpqdpg_RT1_best.zip")
+    assert kept.num_timesteps == best["timesteps"] and saved_env_kwargs(tmp_path / "mpqdpg_RT1_best.zip") == {
+        "observation": "tracking", "reward": "log"}  # fmt: skip
+    # its mean over the two starts is the one recorded, and the final model's is no better
+    env = gym.make("RemusTracking-RT1-v0", observation="tracking", reward="log")
+
+    def mean(model):
+        return np.mean([record.total_reward for record in run_episodes(model, env, [(100, None), (101, None)])])
+
+    assert mean(kept) == pytest.approx(best["mean_reward"], rel=1e-12)
+    assert mean(MPQDPG.load(tmp_path / "mpqdpg_RT1.zip")) <= best["mean_reward"] or best["timesteps"] == 300
+    assert summary["final_total_reward"] < 0 and summary["total_reward"] < 0
+    assert (tmp_path / "demo_RT1.png").stat().st_size > 10_000
