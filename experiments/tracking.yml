@@ -91,7 +91,7 @@ variants:
   mpqdpg-n2-avg1e-4-target0.005:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, target_tau: 0.005}}
   mpqdpg-n2-avg1e-4-thrust0.08:
-    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, noise_std: [0.08, 0.32]}, episodes: 300}
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, noise_std: [0.08, 0.32]}, episodes: 300, trajectories: [RT1, RT2]}
   mpqdpg-n2-avg1e-4-cubic:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001}, env_kwargs: {thrust_map: cubic}}
   mpqdpg-n2-avg1e-4-ln:
