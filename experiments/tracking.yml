@@ -48,6 +48,8 @@
 #   range where the paper's noise has a stationary std of 50 N: the buffer holds little of the thrust near
 #   the one that keeps pace. Carried on to 300 episodes (the stretch goal's budget): its evaluations over
 #   episodes 130-150 were its steadiest, -200 to -229 on both seeds.
+# - avg1e-4-300: avg1e-4 itself to 300 episodes, the reference for thrust0.08's 300 (its first 150 episodes are
+#   avg1e-4's run, bit for bit).
 # - avg1e-4-cubic: the env's thrust_map="cubic" (ours): the thrust is 86 (c / 86)^3 of the first action c, so
 #   the policy's output and its noise move the thrust 2-6 times more finely at 1-7 N (docs/environment.md).
 # - avg1e-4-ln: layer normalisation in the critics' hidden layers (policy_kwargs critic_layer_norm, ours), a
@@ -92,6 +94,8 @@ variants:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, target_tau: 0.005}}
   mpqdpg-n2-avg1e-4-thrust0.08:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, noise_std: [0.08, 0.32]}, episodes: 300, trajectories: [RT1, RT2]}
+  mpqdpg-n2-avg1e-4-300:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001}, episodes: 300}
   mpqdpg-n2-avg1e-4-cubic:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001}, env_kwargs: {thrust_map: cubic}}
   mpqdpg-n2-avg1e-4-ln:
