@@ -88,6 +88,17 @@ class TrackingMetricsCallback(BaseCallback):
             self._writer.flush()
 
 
+def _evaluation_env(callback: Any) -> gym.Env:
+    """The env an evaluation callback runs on: its ``env_id`` and ``env_kwargs``, by default the training env's id
+    and keyword arguments (which it then keeps as its own)."""
+    if callback.env_id is None:
+        spec = callback.training_env.get_attr("spec")[0]
+        if spec is None:
+            raise ValueError(f"{type(callback).__name__} needs env_id: the training env has no registered spec")
+        callback.env_id, callback.env_kwargs = spec.id, {**spec.kwargs, **callback.env_kwargs}
+    return gym.make(callback.env_id, **callback.env_kwargs)
+
+
 class TrackingEvalCallback(BaseCallback):
     """Every ``eval_freq`` steps, run the deterministic policy for one episode and log how it tracks.
 
@@ -112,12 +123,7 @@ class TrackingEvalCallback(BaseCallback):
         self.last_record: EpisodeRecord | None = None
 
     def _init_callback(self) -> None:
-        if self.env_id is None:
-            spec = self.training_env.get_attr("spec")[0]
-            if spec is None:
-                raise ValueError("TrackingEvalCallback needs env_id: the training env has no registered spec")
-            self.env_id, self.env_kwargs = spec.id, {**spec.kwargs, **self.env_kwargs}
-        self.eval_env = gym.make(self.env_id, **self.env_kwargs)
+        self.eval_env = _evaluation_env(self)
         if self.start is None and getattr(self.eval_env.unwrapped, "trajectory_name", None) == "RT1":
             self.start = PAPER_FIXED_START
 
@@ -197,12 +203,7 @@ class BestTrackingCallback(BaseCallback):
             self.best_mean_reward, self.best_timesteps = float(kept["mean_reward"]), int(kept["timesteps"])
 
     def _init_callback(self) -> None:
-        if self.env_id is None:
-            spec = self.training_env.get_attr("spec")[0]
-            if spec is None:
-                raise ValueError("BestTrackingCallback needs env_id: the training env has no registered spec")
-            self.env_id, self.env_kwargs = spec.id, {**spec.kwargs, **self.env_kwargs}
-        self.eval_env = gym.make(self.env_id, **self.env_kwargs)
+        self.eval_env = _evaluation_env(self)
         self.save_path.parent.mkdir(parents=True, exist_ok=True)
 
     def _on_step(self) -> bool:
