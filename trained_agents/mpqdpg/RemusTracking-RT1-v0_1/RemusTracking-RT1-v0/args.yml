@@ -1,0 +1,3 @@
+env_kwargs:
+  observation: tracking
+  reward: log
