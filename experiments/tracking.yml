@@ -49,11 +49,14 @@
 #   the one that keeps pace. Carried on to 300 episodes (the stretch goal's budget): its evaluations over
 #   episodes 130-150 were its steadiest, -200 to -229 on both seeds.
 # - avg1e-4-300: avg1e-4 itself to 300 episodes, the reference for thrust0.08's 300 (its first 150 episodes are
-#   avg1e-4's run, bit for bit).
+#   avg1e-4's run, to rounding).
 # - avg1e-4-cubic: the env's thrust_map="cubic" (ours): the thrust is 86 (c / 86)^3 of the first action c, so
 #   the policy's output and its noise move the thrust 2-6 times more finely at 1-7 N (docs/environment.md).
 # - avg1e-4-ln: layer normalisation in the critics' hidden layers (policy_kwargs critic_layer_norm, ours), a
 #   stabiliser of critics without target networks, against evaluations that swing.
+# None of the three was kept at 150 episodes (x LOS-PID, median 100-150; avg1e-4: 1.42, 1.29): thrust0.08 1.44, 1.21;
+# cubic 1.87, 2.43; ln 1.43, 1.47. At 300 episodes (median 250-300) thrust0.08 1.04, 1.08 against avg1e-4-300's
+# 1.13 (seed 0); its best policy, -179.4 (seed 0, episode 220), is RT1's published MPQ-DPG agent.
 # The comparison under the same formulation (env options), RT1 and RT2, three seeds each:
 # - td3, ddpg: SB3's own TD3 and DDPG as they are (zoo_configs/td3.yml, ddpg.yml: the paper's networks,
 #   noise, buffer and batch, SB3's learning rate 1e-3 for actor and critic, target networks).

@@ -123,7 +123,13 @@ def goal_figure(spec: Spec, out: Path, path: Path, controllers: str | Path = CON
     import matplotlib.pyplot as plt
 
     trajectories = _trajectories(spec)
-    fig, axes = plt.subplots(1, len(trajectories), figsize=(6.5 * len(trajectories), 4.2), squeeze=False)
+    runs = list(spec.runs())
+    entries = 3 + max(
+        sum(t in (c.trajectory, *c.eval_trajectories) for c in runs) for t in trajectories
+    )  # + controllers, window
+    legend_height = 0.16 * -(-entries // 2)  # inches: two columns of legend under each panel
+    height = 4.2 + legend_height
+    fig, axes = plt.subplots(1, len(trajectories), figsize=(6.5 * len(trajectories), height), squeeze=False)
     variants = list(spec.variants)
     styles = ["-", "--", ":", "-."]
     for ax, trajectory in zip(axes[0], trajectories, strict=True):
@@ -144,8 +150,8 @@ def goal_figure(spec: Spec, out: Path, path: Path, controllers: str | Path = CON
         ax.set_ylabel("cost (-total reward), mean of the 20 starts")
         ax.set_title(f"{trajectory}: deterministic policy on reset(seed=0..19)")
         ax.grid(alpha=0.3, which="both")
-        ax.legend(fontsize=7)
-    fig.tight_layout()
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, frameon=False)  # under it
+    fig.subplots_adjust(left=0.05, right=0.98, wspace=0.25, top=1 - 0.4 / height, bottom=(legend_height + 0.7) / height)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=100)
     plt.close(fig)
