@@ -48,6 +48,7 @@ from envs.trajectories import FIXED_STARTS
 from sb3_mpqdpg import MPQDPG
 from sb3_mpqdpg.callbacks import BestTrackingCallback
 from sb3_mpqdpg.common.checkpoint import StepCheckpointCallback
+from sb3_mpqdpg.evaluate import save_env_kwargs, saved_env_kwargs
 from sb3_mpqdpg.rollout import EpisodeRecord, plot_episodes, run_episode
 
 #: the first seed of the starts that select the best policy (``--select-starts`` of them): not the comparison's 0-19
@@ -131,8 +132,7 @@ def replay(args: argparse.Namespace, out: Path) -> dict[str, float]:
     path = found[0]
     source = yaml.safe_load((path.parent / "source.yml").read_text()) if (path.parent / "source.yml").exists() else {}
     algo = source.get("algo", path.parents[1].name)
-    args_file = path.parent / env_id / "args.yml"  # the run's env_kwargs, as the zoo's enjoy reads them
-    env_kwargs = (yaml.safe_load(args_file.read_text()) or {}).get("env_kwargs") if args_file.exists() else None
+    env_kwargs = saved_env_kwargs(path)  # the run's env_kwargs, as the zoo's enjoy reads them
     model = load_model(f"{algo}:{path}")
     who = "published agent" if kind == "published" else f"agent kept beside the published one, experiment id {args.exp_id}"
     print(f"replaying {path} ({who})" + (f": {source['variant']} of spec {source['spec']!r}, seed {source['seed']}, "
@@ -186,8 +186,7 @@ def main(argv=None) -> dict[str, float]:
     train_s = time.perf_counter() - start
     model_path = out / f"mpqdpg_{args.trajectory}.zip"
     model.save(model_path)
-    (out / model_path.stem).mkdir(exist_ok=True)  # its env options where evaluate and the zoo's enjoy look
-    (out / model_path.stem / "args.yml").write_text(yaml.safe_dump({"env_kwargs": env_kwargs or None}))
+    save_env_kwargs(model_path, env_kwargs)  # its env options where evaluate and the zoo's enjoy look
 
     print(f"trained {model.num_timesteps} steps in {train_s / 60:.1f} min; model saved to {model_path}")
     name = f"MPQ-DPG n={model.n_actors}, m={model.n_critics}"
@@ -195,8 +194,7 @@ def main(argv=None) -> dict[str, float]:
     best = None
     if best_path.exists():
         best = json.loads(best_path.with_suffix(".json").read_text())
-        (best_path.parent / best_path.stem).mkdir(exist_ok=True)
-        (best_path.parent / best_path.stem / "args.yml").write_text(yaml.safe_dump({"env_kwargs": env_kwargs or None}))
+        save_env_kwargs(best_path, env_kwargs)
         print(f"best policy of the evaluations on {len(best['seeds'])} random starts: {best['mean_reward']:.1f} at "
               f"{best['timesteps']} steps, saved to {best_path}")  # fmt: skip
         models[f"{name}, best of the evaluations ({best['timesteps']} steps)"] = MPQDPG.load(best_path, device="cpu")

@@ -84,6 +84,18 @@ def saved_env_kwargs(path: str | Path) -> dict[str, Any]:
     return {}
 
 
+def save_env_kwargs(path: str | Path, env_kwargs: dict[str, Any] | None) -> Path:
+    """Write the env options a saved model was trained with where :func:`saved_env_kwargs` (and rl_zoo3's
+    ``enjoy``) read them: ``<folder>/<stem>/args.yml`` beside ``<folder>/<stem>.zip``."""
+    import yaml
+
+    path = Path(path if str(path).endswith(".zip") else f"{path}.zip")
+    args = path.parent / path.stem / "args.yml"
+    args.parent.mkdir(parents=True, exist_ok=True)
+    args.write_text(yaml.safe_dump({"env_kwargs": dict(env_kwargs or {}) or None}))
+    return args
+
+
 def env_kwargs_of(entry: str) -> dict[str, Any]:
     """What ``gym.make`` needs besides the env id for a CONTROLLER: a saved model's own options (its formulation:
     observation, reward; not the disturbances it may have been trained under, which a scenario sets), or none."""

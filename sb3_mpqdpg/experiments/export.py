@@ -29,6 +29,7 @@ from typing import Any
 import yaml
 
 from sb3_mpqdpg.algorithms import algorithm_class
+from sb3_mpqdpg.evaluate import save_env_kwargs
 from sb3_mpqdpg.experiments.folders import best_evaluated
 from sb3_mpqdpg.experiments.training import run_env_kwargs
 from sb3_mpqdpg.experiments.spec import RunConfig, Spec
@@ -98,7 +99,7 @@ def export_agent(spec: Spec, out: str | Path, variant: str, trajectory: str, to:
     path = folder / f"{cfg.env_id}.zip"
     save_policy_only(model, path)
     (folder / cfg.env_id / "config.yml").write_text(yaml.safe_dump({"normalize": False}))
-    (folder / cfg.env_id / "args.yml").write_text(yaml.safe_dump({"env_kwargs": run_env_kwargs(cfg) or None}))
+    save_env_kwargs(path, run_env_kwargs(cfg))
     state_file = cfg.folder(out) / "checkpoint" / "state.json"
     state = json.loads(state_file.read_text()) if state_file.exists() else {}
     source = {
