@@ -9,6 +9,11 @@
 #   trained on under the same randomisation for 100 episodes (its weights; a new replay buffer and optimizer),
 #   gently: a learning rate of 1e-4, the first 10 episodes only filling the buffer, OU noise of 0.1. With the
 #   zoo config's 1e-3, 64 and 0.32 it lost its tracking at once (20 episodes: RMS 3.5 m where it started at 1.2 m).
+# Screening, one disturbance at a time, SB3's DDPG from scratch for 60 episodes (its still-water runs track by
+# episode 50: -466.9, -281.2 at 50 and 60 on seed 0), to find what keeps ddpg-randomised from learning:
+# - ddpg-current: the current-0.2 scenario (a constant 0.2 m/s current, its direction drawn per episode);
+# - ddpg-sensor-noise: the sensor-noise scenario (the policy sees noisy measurements, the reward the truth);
+# - ddpg-actuators: the rudder at 20 deg/s and the 0.5 s thruster lag (the actuators' state is not observed).
 # Evaluated beside every controller: python -m sb3_mpqdpg.robustness (docs/results.md, Robustness).
 name: robust
 episodes: 150
@@ -28,3 +33,7 @@ variants:
     init_from: "trained_agents/ddpg/{env_id}_1/{env_id}.zip"
     episodes: 100
     hyperparams: {learning_rate: 0.0001, learning_starts: 10000, noise_std: 0.1}
+  ddpg-current: {algo: ddpg, conf: zoo_configs/ddpg.yml, scenario: current-0.2, episodes: 60, trajectories: [RT1]}
+  ddpg-sensor-noise: {algo: ddpg, conf: zoo_configs/ddpg.yml, scenario: sensor-noise, episodes: 60, trajectories: [RT1]}
+  ddpg-actuators:
+    {algo: ddpg, conf: zoo_configs/ddpg.yml, env_kwargs: {max_rudder_rate: 0.3490658503988659, thrust_time_constant: 0.5}, episodes: 60, trajectories: [RT1]}
