@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from collections.abc import Callable
 from typing import Any
 
 import gymnasium as gym
@@ -144,10 +145,10 @@ def run_episodes(controller: Any, env: gym.Env, starts: list[tuple[int | None, d
     if len(starts) > 1:
         envs = [copy.deepcopy(_without_checkers(env)) for _ in starts]
         if not hasattr(controller, "batched"):  # a learned agent: its own predict on the batch
-            return _side_by_side(controller, None, envs, starts)
+            return _side_by_side(_batch_predict(controller), envs, starts)
         batched = controller.batched(envs)
         if batched is not None:
-            return _side_by_side(controller, batched, envs, starts)
+            return _side_by_side(batched.act, envs, starts)
     return [run_episode(controller, env, seed=seed, options=options) for seed, options in starts]
 
 
@@ -161,15 +162,36 @@ def _without_checkers(env: gym.Env) -> gym.Env:
     return env
 
 
-def _side_by_side(controller: Any, batched: Any, envs: list[gym.Env], starts: list) -> list[EpisodeRecord]:
+def _batch_predict(model: Any) -> Callable[[list[int], np.ndarray], np.ndarray]:
+    """``model.predict(observations, deterministic=True)`` on an ``[N, obs]`` batch, for every step of a batched
+    rollout: an SB3 policy on Box spaces goes straight to its ``_predict`` (what ``predict`` runs, without the
+    per-call switch to eval mode, the API checks and the reshaping, a third of a 20-start predict's time); the
+    actions are ``predict``'s to the bit (tests/test_batched_evaluation.py). Anything else calls ``predict``."""
+    from gymnasium import spaces
+
+    policy = getattr(model, "policy", None)
+    box = isinstance(getattr(policy, "observation_space", None), spaces.Box)
+    if not (box and isinstance(policy.action_space, spaces.Box) and len(policy.observation_space.shape) == 1):
+        return lambda _active, observations: model.predict(observations, deterministic=True)[0]
+    import torch as th
+
+    policy.set_training_mode(False)
+    low, high, shape = policy.action_space.low, policy.action_space.high, policy.action_space.shape
+
+    def act(_active: list[int], observations: np.ndarray) -> np.ndarray:
+        with th.no_grad():
+            actions = policy._predict(th.as_tensor(observations, device=policy.device), deterministic=True)
+        actions = actions.cpu().numpy().reshape((-1, *shape))
+        return policy.unscale_action(actions) if policy.squash_output else np.clip(actions, low, high)
+
+    return act
+
+
+def _side_by_side(act: Callable[[list[int], np.ndarray], np.ndarray], envs: list[gym.Env], starts: list) -> list[EpisodeRecord]:
     recorders = [_Recorder(*e.reset(seed=seed, options=options)) for e, (seed, options) in zip(envs, starts, strict=True)]
     active = list(range(len(starts)))
     while active:
-        observations = np.stack([recorders[i].obs for i in active])
-        if batched is not None:
-            actions = batched.act(active, observations)
-        else:
-            actions, _ = controller.predict(observations, deterministic=True)
+        actions = act(active, np.stack([recorders[i].obs for i in active]))
         still = []
         for i, action in zip(active, actions, strict=True):
             obs, reward, terminated, truncated, info = envs[i].step(action)

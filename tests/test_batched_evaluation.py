@@ -84,3 +84,17 @@ def test_evaluate_gives_the_sequential_totals_for_every_start_form(start):
     for name, make in (("los-pid", LOSPID), ("rbf-nn", RBFNN)):
         sequential = [run_episode(make(env), env, seed=7 + i, options=options) for i in range(3)]
         assert_same(sequential, results[name], rel=1e-9)
+
+
+def test_the_batched_predict_is_predict_to_the_bit():
+    from stable_baselines3 import DDPG, TD3
+
+    from sb3_mpqdpg.rollout import _batch_predict
+
+    env = gym.make("RemusTracking-RT1-v0", observation="tracking")
+    observations = np.random.default_rng(0).uniform(-1, 1, (20, *env.observation_space.shape)).astype(np.float32)
+    kwargs = {"policy_kwargs": {"net_arch": [32, 24]}, "seed": 0, "device": "cpu"}
+    for model in (MPQDPG("MlpPolicy", env, n_actors=3, actor_averaging=1e-3, **kwargs), DDPG("MlpPolicy", env, **kwargs),
+                  TD3("MlpPolicy", env, **kwargs)):  # fmt: skip
+        expected, _ = model.predict(observations, deterministic=True)
+        np.testing.assert_array_equal(_batch_predict(model)(list(range(20)), observations), expected)
