@@ -57,6 +57,10 @@
 # None of the three was kept at 150 episodes (x LOS-PID, median 100-150; avg1e-4: 1.42, 1.29): thrust0.08 1.44, 1.21;
 # cubic 1.87, 2.43; ln 1.43, 1.47. At 300 episodes (median 250-300) thrust0.08 1.04, 1.08 against avg1e-4-300's
 # 1.13 (seed 0); its best policy, -179.4 (seed 0, episode 220), is RT1's published MPQ-DPG agent.
+# - avg1e-4-thrust0.08-utd2: two gradient steps per env step (gradient_steps 2) over thrust0.08, so 150 episodes
+#   hold the updates of 300 (thrust0.08's median went from 1.44 and 1.21 at 100-150 to 1.04 and 1.08 at 250-300 on
+#   the same ten-episode buffer), with actor_averaging halved to 5e-5 (one average step per gradient step): its time
+#   constant stays ~10 episodes.
 # The comparison under the same formulation (env options), RT1 and RT2, three seeds each:
 # - td3, ddpg: SB3's own TD3 and DDPG as they are (zoo_configs/td3.yml, ddpg.yml: the paper's networks,
 #   noise, buffer and batch, SB3's learning rate 1e-3 for actor and critic, target networks).
@@ -97,6 +101,8 @@ variants:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, target_tau: 0.005}}
   mpqdpg-n2-avg1e-4-thrust0.08:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, noise_std: [0.08, 0.32]}, episodes: 300, trajectories: [RT1, RT2]}
+  mpqdpg-n2-avg1e-4-thrust0.08-utd2:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.00005, noise_std: [0.08, 0.32], gradient_steps: 2}}
   mpqdpg-n2-avg1e-4-300:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001}, episodes: 300}
   mpqdpg-n2-avg1e-4-cubic:
