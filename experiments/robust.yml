@@ -14,6 +14,13 @@
 # - ddpg-current: the current-0.2 scenario (a constant 0.2 m/s current, its direction drawn per episode);
 # - ddpg-sensor-noise: the sensor-noise scenario (the policy sees noisy measurements, the reward the truth);
 # - ddpg-actuators: the rudder at 20 deg/s and the 0.5 s thruster lag (the actuators' state is not observed).
+# Each alone delays learning and leaves a worse policy at 60 episodes (evaluations under the same disturbance, eval
+# RMS error): actuators -1 336.6 at 50 and -1 977.3 at 60 (1.1 m); sensor noise -3 480.4 and -7 022.0 (1.5, 2.5 m);
+# the current -3 816.2 at 60 (1.8 m), -422 190 at 50. No single one is the blocker: together they compound.
+# - td3-finetuned: the curriculum of the marine-RL anchors (still water first, then the disturbances), with SB3's
+#   TD3 (its delayed actor updates and smoothed targets against the critic's drift that ddpg-finetuned showed, and
+#   the best agent under `combined` of the still-water ones), from the published TD3 agents, with ddpg-finetuned's
+#   gentle settings and a 100-episode buffer: ten episodes hold only ten draws of the current and coefficients.
 # Evaluated beside every controller: python -m sb3_mpqdpg.robustness (docs/results.md, Robustness).
 name: robust
 episodes: 150
@@ -37,3 +44,10 @@ variants:
   ddpg-sensor-noise: {algo: ddpg, conf: zoo_configs/ddpg.yml, scenario: sensor-noise, episodes: 60, trajectories: [RT1]}
   ddpg-actuators:
     {algo: ddpg, conf: zoo_configs/ddpg.yml, env_kwargs: {max_rudder_rate: 0.3490658503988659, thrust_time_constant: 0.5}, episodes: 60, trajectories: [RT1]}
+  td3-finetuned:
+    algo: td3
+    conf: zoo_configs/td3.yml
+    scenario: combined
+    init_from: "trained_agents/td3/{env_id}_1/{env_id}.zip"
+    episodes: 100
+    hyperparams: {learning_rate: 0.0001, learning_starts: 10000, noise_std: 0.1, buffer_size: 100000}
