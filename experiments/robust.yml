@@ -15,8 +15,8 @@
 # - ddpg-sensor-noise: the sensor-noise scenario (the policy sees noisy measurements, the reward the truth);
 # - ddpg-actuators: the rudder at 20 deg/s and the 0.5 s thruster lag (the actuators' state is not observed).
 # Each alone delays learning and leaves a worse policy at 60 episodes (evaluations under the same disturbance, eval
-# RMS error): actuators -1 336.6 at 50 and -1 977.3 at 60 (1.1 m); sensor noise -3 480.4 and -7 022.0 (1.5, 2.5 m);
-# the current -3 816.2 at 60 (1.8 m), -422 190 at 50. No single one is the blocker: together they compound.
+# RMS error): actuators -1 337.5 at 50 and -1 977.3 at 60 (1.1 m); sensor noise -3 479.8 and -7 021.8 (1.5, 2.5 m);
+# the current -3 816.3 at 60 (1.8 m), -422 190.4 at 50. No single one is the blocker: together they compound.
 # - td3-finetuned: the curriculum of the marine-RL anchors (still water first, then the disturbances), with SB3's
 #   TD3 (its delayed actor updates and smoothed targets against the critic's drift that ddpg-finetuned showed, and
 #   the best agent under `combined` of the still-water ones), from the published TD3 agents, with ddpg-finetuned's
