@@ -60,7 +60,9 @@
 # - avg1e-4-thrust0.08-utd2: two gradient steps per env step (gradient_steps 2) over thrust0.08, so 150 episodes
 #   hold the updates of 300 (thrust0.08's median went from 1.44 and 1.21 at 100-150 to 1.04 and 1.08 at 250-300 on
 #   the same ten-episode buffer), with actor_averaging halved to 5e-5 (one average step per gradient step): its time
-#   constant stays ~10 episodes.
+#   constant stays ~10 episodes. Stopped at 90 episodes on seed 0 and 50 on seed 1, not learned: -47 463.3 at 90
+#   (thrust0.08 -263.8) and -55 440.7 at 50 (thrust0.08 -433.8); twice the updates on the same ten episodes, without
+#   target networks, held seed 0 between -16 868 and -47 463 from episode 40 on.
 # The comparison under the same formulation (env options), RT1 and RT2, three seeds each:
 # - td3, ddpg: SB3's own TD3 and DDPG as they are (zoo_configs/td3.yml, ddpg.yml: the paper's networks,
 #   noise, buffer and batch, SB3's learning rate 1e-3 for actor and critic, target networks).
