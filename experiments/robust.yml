@@ -21,6 +21,8 @@
 #   TD3 (its delayed actor updates and smoothed targets against the critic's drift that ddpg-finetuned showed, and
 #   the best agent under `combined` of the still-water ones), from the published TD3 agents, with ddpg-finetuned's
 #   gentle settings and a 100-episode buffer: ten episodes hold only ten draws of the current and coefficients.
+#   Worse from the first updates, as ddpg-finetuned: RT1 -1 589.1 at episode 10 (before any update) to -3 410.8 at
+#   20, then -2 166.7 to -3 663.4 up to 100; RT2 -2 513.3 to -205 951.9 at 20 and -118 452.9 at 100.
 # Evaluated beside every controller: python -m sb3_mpqdpg.robustness (docs/results.md, Robustness).
 name: robust
 episodes: 150
