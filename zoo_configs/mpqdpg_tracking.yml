@@ -4,7 +4,9 @@
 # body-frame tracking observation and the -log(1 + cost) training reward; the deterministic policy acts with the
 # actors' weight average (actor_averaging, docs/mpqdpg.md), chosen by experiments/tracking.yml. Every total reported
 # stays eq. (15)'s. The launcher passes env_kwargs as rl_zoo3's --env-kwargs (saved in the run's args.yml, which
-# enjoy and evaluate read back).
+# enjoy and evaluate read back). RT1's published MPQ-DPG agent (trained_agents/mpqdpg/RemusTracking-RT1-v0_1) is
+# this with a quarter of the noise on the thrust for 300 episodes: --hyperparams "noise_std:[0.08,0.32]"
+# n_timesteps:300000 (experiments/tracking.yml, avg1e-4-thrust0.08; its source.yml names the run).
 RemusTracking-RT1-v0: &remus
   env_kwargs:
     observation: 'tracking'
