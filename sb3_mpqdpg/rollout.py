@@ -187,7 +187,9 @@ def _batch_predict(model: Any) -> Callable[[list[int], np.ndarray], np.ndarray]:
     return act
 
 
-def _side_by_side(act: Callable[[list[int], np.ndarray], np.ndarray], envs: list[gym.Env], starts: list) -> list[EpisodeRecord]:
+def _side_by_side(
+    act: Callable[[list[int], np.ndarray], np.ndarray], envs: list[gym.Env], starts: list
+) -> list[EpisodeRecord]:
     recorders = [_Recorder(*e.reset(seed=seed, options=options)) for e, (seed, options) in zip(envs, starts, strict=True)]
     active = list(range(len(starts)))
     while active:
