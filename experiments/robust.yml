@@ -22,7 +22,11 @@
 #   the best agent under `combined` of the still-water ones), from the published TD3 agents, with ddpg-finetuned's
 #   gentle settings and a 100-episode buffer: ten episodes hold only ten draws of the current and coefficients.
 #   Worse from the first updates, as ddpg-finetuned: RT1 -1 589.1 at episode 10 (before any update) to -3 410.8 at
-#   20, then -2 166.7 to -3 663.4 up to 100; RT2 -2 513.3 to -205 951.9 at 20 and -118 452.9 at 100.
+#   20, then -2 166.7 to -3 663.4 up to 100; RT2 -2 513.3 to -205 951.9 at 20 and -118 452.9 at 100. Its final RT1
+#   policy has lost still-water tracking too (-1 672.4 on the 20 starts in still water, the agent it started from
+#   -188.2): the actor followed a critic that was re-learning its values under the disturbances.
+# - td3-finetuned-warmup: td3-finetuned with the actor held for its first 20 episodes of updates (critic_warmup:
+#   the critics and target networks learn first).
 # Evaluated beside every controller: python -m sb3_mpqdpg.robustness (docs/results.md, Robustness).
 name: robust
 episodes: 150
@@ -52,4 +56,12 @@ variants:
     scenario: combined
     init_from: "trained_agents/td3/{env_id}_1/{env_id}.zip"
     episodes: 100
+    hyperparams: {learning_rate: 0.0001, learning_starts: 10000, noise_std: 0.1, buffer_size: 100000}
+  td3-finetuned-warmup:
+    algo: td3
+    conf: zoo_configs/td3.yml
+    scenario: combined
+    init_from: "trained_agents/td3/{env_id}_1/{env_id}.zip"
+    episodes: 100
+    critic_warmup: 20000
     hyperparams: {learning_rate: 0.0001, learning_starts: 10000, noise_std: 0.1, buffer_size: 100000}

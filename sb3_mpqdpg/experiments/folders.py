@@ -53,6 +53,8 @@ def recorded(cfg: RunConfig) -> dict:
     data = asdict(cfg)
     if data["init_from"] is None:  # as runs recorded it before the option existed
         del data["init_from"]
+    if not data["critic_warmup"]:
+        del data["critic_warmup"]
     conf = Path(cfg.conf)
     if conf.is_relative_to(REPO_ROOT):
         data["conf"] = conf.relative_to(REPO_ROOT).as_posix()

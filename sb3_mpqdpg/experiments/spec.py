@@ -31,6 +31,9 @@ to flatten; the report's windows are per row, so its R_av is over the last two-t
 episodes; a mapping such as ``{RT1: 1500, RT2: 2000}`` gives each trajectory's row its own),
 ``env_kwargs`` (merged over the spec's), ``init_from`` (a saved model, repository-relative, ``{env_id}`` and
 ``{trajectory}`` filled in per row, whose weights the run starts from: fine-tuning a published agent),
+``critic_warmup`` (env steps after ``learning_starts`` during which the actor's weights are held and only the
+critics and target networks learn: a fine-tuned critic re-learns its values before the actor follows it; SB3's
+``ddpg`` and ``td3``),
 ``scenario`` (the env options of one of the robustness scenarios, :data:`envs.scenarios.SCENARIOS`, e.g.
 ``combined``: a robust agent trained under them; between the spec's ``env_kwargs`` and the variant's) and
 ``reward_scale``: the rewards the algorithm learns from are multiplied by it, while every reported total reward stays in the paper's units (the
@@ -77,6 +80,10 @@ def repo_relative(path: str | Path) -> str:
     return (resolved.relative_to(REPO_ROOT) if resolved.is_relative_to(REPO_ROOT) else Path(path)).as_posix()
 
 
+#: the algorithms whose actor a run can hold for ``critic_warmup`` (an actor without gradients: SB3's TD3 family)
+WARMUP_ALGOS = ("ddpg", "td3")
+
+
 @dataclass(frozen=True)
 class RunConfig:
     """One training run: a variant on a trajectory with a seed."""
@@ -100,6 +107,9 @@ class RunConfig:
     eval_trajectories: tuple[str, ...] = ()
     #: a saved model (repository-relative path) whose weights the run starts from instead of random ones
     init_from: str | None = None
+    #: env steps after ``learning_starts`` during which only the critics (and target networks) learn: the
+    #: actor's weights are held, so that a fine-tuned critic re-learns its values before the actor follows it
+    critic_warmup: int = 0
 
     @property
     def env_id(self) -> str:
@@ -147,7 +157,8 @@ class Spec:
                                      trajectory, int(seed), self.row_episodes(variant, trajectory), self.checkpoint_every, self.eval_every,
                                      self.eval_episodes, self.variant_env_kwargs(variant),
                                      float(v.get("reward_scale", 1.0)), self.snapshot_every, self.eval_seed,
-                                     tuple(v.get("eval_trajectories", ())), self.init_from(variant, trajectory)))  # fmt: skip
+                                     tuple(v.get("eval_trajectories", ())), self.init_from(variant, trajectory),
+                                     int(v.get("critic_warmup", 0))))  # fmt: skip
         return out
 
     def init_from(self, variant: str, trajectory: str) -> str | None:
@@ -255,7 +266,7 @@ def load_spec(path: str | Path) -> Spec:  # noqa: C901 (one check per key, each 
         if "conf" not in v:
             raise ValueError(f"spec {path}: variant {name!r} needs a zoo config ('conf')")
         unknown = set(v) - {"algo", "conf", "hyperparams", "trajectories", "seeds", "episodes", "env_kwargs", "reward_scale",
-                            "eval_trajectories", "scenario", "init_from"}  # fmt: skip
+                            "eval_trajectories", "scenario", "init_from", "critic_warmup"}  # fmt: skip
         if unknown:
             raise ValueError(f"spec {path}: variant {name!r} has unknown keys {sorted(unknown)}")
         for t in v.get("trajectories", spec.trajectories) if "init_from" in v else ():
@@ -279,6 +290,12 @@ def load_spec(path: str | Path) -> Spec:  # noqa: C901 (one check per key, each 
         if not budgets or any((t is not None and t not in TRAJECTORIES) or not _is_count(e, 1) for t, e in budgets):
             raise ValueError(f"spec {path}: variant {name!r}: episodes must be an integer >= 1 or a mapping of "
                              f"trajectories to such integers, got {episodes!r}")  # fmt: skip
+        if not _is_count(v.get("critic_warmup", 0), 0):
+            raise ValueError(f"spec {path}: variant {name!r}: critic_warmup must be an integer >= 0 (env steps), "
+                             f"got {v['critic_warmup']!r}")  # fmt: skip
+        if v.get("critic_warmup") and v["algo"] not in WARMUP_ALGOS:
+            raise ValueError(f"spec {path}: variant {name!r}: critic_warmup needs algo in {WARMUP_ALGOS} (SB3's actor "
+                             f"losses through backward), got {v['algo']!r}")  # fmt: skip
         scale = v.get("reward_scale", 1.0)
         if not (isinstance(scale, (int, float)) and scale > 0):
             raise ValueError(f"spec {path}: variant {name!r}: reward_scale must be a positive number, got {scale!r}")

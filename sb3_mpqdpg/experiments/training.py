@@ -198,15 +198,27 @@ def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild:
 
         def _on_training_start(self) -> None:
             self.started = time.perf_counter() - state["wall_time"]
+            # critic_warmup: the actor's weights held (no gradient) until this many env steps
+            self.warmup_until = self.model.learning_starts + cfg.critic_warmup if cfg.critic_warmup else 0
+            self.actor_held = False
+            self._hold_actor()
             self.errors: list[float] = []
             self.paper_total = 0.0  # the episode's eq. (15) total, whatever the algorithm learns from
             best = read_best_eval(folder)
             self.best = -math.inf if best is None else float(best["eval_reward"])
             self.finished: int | None = None
 
+        def _hold_actor(self) -> None:
+            held = self.num_timesteps < self.warmup_until
+            if held != self.actor_held:
+                self.model.actor.requires_grad_(not held)
+                self.actor_held = held
+
         def _on_step(self) -> bool:
             if self.stopped:  # before this step's transition is stored: the checkpoint holds the run as it is
                 return False
+            if self.warmup_until:
+                self._hold_actor()
             info = self.locals["infos"][0]
             if "tracking_error_norm" in info:
                 self.errors.append(info["tracking_error_norm"])
