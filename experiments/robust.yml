@@ -26,7 +26,9 @@
 #   policy has lost still-water tracking too (-1 672.4 on the 20 starts in still water, the agent it started from
 #   -188.2): the actor followed a critic that was re-learning its values under the disturbances.
 # - td3-finetuned-warmup: td3-finetuned with the actor held for its first 20 episodes of updates (critic_warmup:
-#   the critics and target networks learn first).
+#   the critics and target networks learn first). RT1: -1 589.1 while the actor is held (episodes 10-30), then
+#   -2 777.0 ten episodes after it learns again and -2 324.1 to -2 983.6 up to 100: a critic that has re-learned its
+#   values under the disturbances still leads the actor away. RT2 not run.
 # Evaluated beside every controller: python -m sb3_mpqdpg.robustness (docs/results.md, Robustness).
 name: robust
 episodes: 150
