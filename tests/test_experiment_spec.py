@@ -171,7 +171,9 @@ def test_a_variants_scenario_gives_its_runs_the_scenarios_env_options_under_its_
                     "variants: {a: {algo: td3, conf: zoo_configs/td3.yml, scenario: combined, env_kwargs: {thrust_time_constant: 2.0}}}\n")  # fmt: skip
     (run,) = load_spec(path).runs()
     assert run.env_kwargs == {**scenario_kwargs("combined"), "observation": "tracking", "thrust_time_constant": 2.0}
-    robust, finetuned = [r for r in load_spec(REPO / "experiments" / "robust.yml").runs() if r.trajectory == "RT1"]
+    runs = {r.variant: r for r in load_spec(REPO / "experiments" / "robust.yml").runs() if r.trajectory == "RT1"}
+    robust, finetuned, warmup = runs["ddpg-randomised"], runs["ddpg-finetuned"], runs["td3-finetuned-warmup"]
+    assert warmup.critic_warmup == 20000 and robust.critic_warmup == finetuned.critic_warmup == 0
     assert robust.env_kwargs == {"observation": "tracking", "reward": "log", **scenario_kwargs("combined")}
     assert finetuned.env_kwargs == robust.env_kwargs and robust.init_from is None
     assert finetuned.init_from == "trained_agents/ddpg/RemusTracking-RT1-v0_1/RemusTracking-RT1-v0.zip"
