@@ -469,8 +469,8 @@ class RemusTrackingEnv(gym.Env):
         su, sv, sr = TRACKING_VELOCITY_SCALES
         relative = psi - math.atan2(vy, vx) if vx or vy else 0.0
         obs += [u / su, v / sv, r / sr, math.cos(relative), math.sin(relative)]
-        obs = np.array(obs, dtype=np.float32)  # rounding is monotone and +-1 exact: clipping after it is clipping before
-        return obs.clip(-1.0, 1.0, out=obs)
+        obs = np.array(obs, dtype=np.float64)  # clipped before the cast: a diverged state does not overflow float32
+        return obs.clip(-1.0, 1.0, out=obs).astype(np.float32)
 
     # ------------------------------------------------------------------ gymnasium API
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
