@@ -696,22 +696,20 @@ def test_a_run_with_init_from_starts_from_that_models_weights(tmp_path):
         assert th.equal(a, b)  # no gradient step yet (learning_starts): the published weights, as loaded
     bad = tmp_path / "bad.yml"
     bad.write_text(path.read_text().replace("ddpg/{env_id}_1", "ddpg/{env_id}_9"))
+    negative = tmp_path / "negative.yml"
+    negative.write_text(path.read_text().replace("init_from:", "critic_warmup: -5, init_from:"))
     with pytest.raises(ValueError, match="critic_warmup must be an integer >= 0"):
-        negative = tmp_path / "negative.yml"
-        negative.write_text(path.read_text().replace("init_from:", "critic_warmup: -5, init_from:"))
         load_spec(negative)
     with pytest.raises(ValueError, match="init_from 'trained_agents/ddpg/RemusTracking-RT1-v0_9"):
         load_spec(bad)
 
 
-def test_critic_warmup_holds_the_actor_while_the_critics_learn(tmp_path, algo="td3"):
+def test_critic_warmup_holds_the_actor_while_the_critics_learn(tmp_path):
     import torch as th
+    from stable_baselines3 import TD3
 
-    from sb3_mpqdpg.algorithms import algorithm_class
-
-    conf = "zoo_configs/td3.yml"
-    published = f"trained_agents/{algo}/{{env_id}}_1/{{env_id}}.zip"
-    variant = (f"{{algo: {algo}, conf: {conf}, init_from: '{published}', critic_warmup: WARMUP, "
+    published = "trained_agents/td3/{env_id}_1/{env_id}.zip"
+    variant = (f"{{algo: td3, conf: zoo_configs/td3.yml, init_from: '{published}', critic_warmup: WARMUP, "
                "hyperparams: {learning_starts: 5}}")  # fmt: skip
     (tmp_path / "warmup.yml").write_text(
         "name: warmup\nepisodes: 2\nseeds: [0]\ntrajectories: [RT1]\ncheckpoint_every: 1\neval_every: 2\n"
@@ -719,12 +717,11 @@ def test_critic_warmup_holds_the_actor_while_the_critics_learn(tmp_path, algo="t
         f"  held: {variant.replace('WARMUP', '1000')}\n  free: {variant.replace('WARMUP', '0')}\n"
     )
     run_spec(load_spec(tmp_path / "warmup.yml"), tmp_path / "out", executor="serial")
-    cls = algorithm_class(algo)
-    source = cls.load(REPO / published.format(env_id="RemusTracking-RT1-v0"), device="cpu")
+    source = TD3.load(REPO / published.format(env_id="RemusTracking-RT1-v0"), device="cpu")
     for name, actor_held in (("held", True), ("free", False)):  # 40 steps, 35 of them with a gradient step
-        trained = cls.load(tmp_path / "out" / "RT1" / name / "seed_0" / "model.zip", device="cpu")
+        trained = TD3.load(tmp_path / "out" / "RT1" / name / "seed_0" / "model.zip", device="cpu")
         same = [th.equal(a, b) for a, b in zip(trained.actor.parameters(), source.actor.parameters(), strict=True)]
-        assert all(same) is actor_held and not any(same) is not actor_held
+        assert same == [actor_held] * len(same)  # every actor weight as loaded, or every one moved
         critics = zip(trained.critic.parameters(), source.critic.parameters(), strict=True)
         assert not all(th.equal(a, b) for a, b in critics)  # the critics learn either way
     mpqdpg = (tmp_path / "warmup.yml").read_text().replace("td3", "mpqdpg")  # its actors' loss: autograd.grad
