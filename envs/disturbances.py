@@ -31,7 +31,7 @@ HYDRODYNAMIC_COEFFICIENTS = tuple(f.name for f in fields(RemusCoefficients) if f
 #: The env options (:class:`envs.remus_tracking.RemusTrackingEnv` keywords) that disturb the task rather than
 #: formulate it, each off: ``env.spawn(**NOMINAL)`` is the same task without its disturbances.
 NOMINAL = {"current": None, "coefficient_uncertainty": 0.0, "plant_coefficients": None, "sensor_noise": None,
-           "max_rudder_rate": None, "thrust_time_constant": None}  # fmt: skip
+           "max_rudder_rate": None, "thrust_time_constant": None, "disturbance_probability": 1.0}  # fmt: skip
 #: Their names: an agent trained with them is evaluated without them unless a scenario asks for them.
 DISTURBANCE_OPTIONS = tuple(NOMINAL)
 #: The measured quantities, in the state's order, and their units.
@@ -150,6 +150,13 @@ def check_uncertainty(k: float) -> float:
     if not (isinstance(k, (int, float, np.floating)) and math.isfinite(k) and 0.0 <= k < 1.0):
         raise ValueError(f"coefficient_uncertainty must be in [0, 1), got {k!r}")
     return float(k)
+
+
+def check_probability(p: float) -> float:
+    """``disturbance_probability``: the share of episodes with their disturbances on, a number in [0, 1]."""
+    if not (isinstance(p, (int, float, np.floating, np.integer)) and math.isfinite(p) and 0.0 <= p <= 1.0):
+        raise ValueError(f"disturbance_probability must be in [0, 1], got {p!r}")
+    return float(p)
 
 
 def perturb_coefficients(coeffs: RemusCoefficients, k: float, rng: np.random.Generator) -> RemusCoefficients:

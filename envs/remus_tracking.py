@@ -14,7 +14,14 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from envs.disturbances import Actuators, OceanCurrent, SensorNoise, check_uncertainty, perturb_coefficients
+from envs.disturbances import (
+    Actuators,
+    OceanCurrent,
+    SensorNoise,
+    check_probability,
+    check_uncertainty,
+    perturb_coefficients,
+)
 from envs.remus import INTEGRATORS, MAX_RUDDER, MAX_THRUST, RemusCoefficients, integrate_unchecked, wrap_angle
 from envs.trajectories import (
     PAPER_TASKS,
@@ -125,6 +132,10 @@ class RemusTrackingEnv(gym.Env):
     :param max_rudder_rate: ours, the rudder's rate limit in rad/s (None: off; 20 deg/s is ``0.349``).
     :param thrust_time_constant: ours, a first-order lag of the thrust, in s (None: off). With either,
         ``info["tau"]`` is the input the vehicle felt, which the reward charges (:class:`envs.disturbances.Actuators`).
+    :param disturbance_probability: ours, in [0, 1]: the probability that an episode has the disturbances above;
+        otherwise (drawn per reset, after the start) it runs in still water on the nominal plant with exact
+        measurements and ideal actuators, and ``info["disturbed"]`` says which. A mixture for training under
+        domain randomisation with still-water episodes in it (default 1: every episode, no draw).
     :param thrust_map: ours, how the first action becomes the thrust: ``"linear"`` (the paper's: the action
         is the thrust, the default) or ``"cubic"``: the action is a command ``c`` in the same bounds, saturated,
         and the thrust is ``b (c / b)^3`` with ``b`` the bound on ``c``'s side. The same thrust range, with the
@@ -165,6 +176,8 @@ class RemusTrackingEnv(gym.Env):
     _actuators: Actuators | None = None
     _plant: RemusCoefficients | None = None
     _current_state: tuple[float, ...] | None = None
+    disturbance_probability: float = 1.0
+    _disturbed: bool = True  # this episode's disturbances are on (disturbance_probability)
 
     def __init__(
         self,
@@ -195,6 +208,7 @@ class RemusTrackingEnv(gym.Env):
         max_rudder_rate: float | None = None,
         thrust_time_constant: float | None = None,
         thrust_map: str = "linear",
+        disturbance_probability: float = 1.0,
     ):
         super().__init__()
         self._init_kwargs = dict(
@@ -205,7 +219,7 @@ class RemusTrackingEnv(gym.Env):
             cost_scale=cost_scale, fine_scale=fine_scale, integral_time=integral_time, random_families=random_families,
             current=current, coefficient_uncertainty=coefficient_uncertainty, plant_coefficients=plant_coefficients,
             sensor_noise=sensor_noise, max_rudder_rate=max_rudder_rate, thrust_time_constant=thrust_time_constant,
-            thrust_map=thrust_map,
+            thrust_map=thrust_map, disturbance_probability=disturbance_probability,
         )  # fmt: skip
         self._check_formulation(observation, lookahead, position_scale, reward, cost_scale)
         self._check_precision_channels(fine_scale, integral_time)
@@ -251,6 +265,7 @@ class RemusTrackingEnv(gym.Env):
         self._h = (float(self.H[0, 0]), float(self.H[0, 1]), float(self.H[1, 1]))
         self._set_disturbances(current, coefficient_uncertainty, plant_coefficients, sensor_noise, max_rudder_rate,
                                thrust_time_constant)  # fmt: skip
+        self.disturbance_probability = check_probability(disturbance_probability)
 
         task = self._resolve_task(trajectory, initial_state_ranges, position_bounds)
         self.trajectory_name = trajectory if isinstance(trajectory, str) else getattr(trajectory, "__name__", "custom")
@@ -513,16 +528,24 @@ class RemusTrackingEnv(gym.Env):
             "tracking_error_norm": float(np.hypot(*error)),
             "diverged": False,
         }
+        if self.disturbance_probability < 1.0:
+            info["disturbed"] = self._disturbed
         if self.render_mode == "human":
             self.render()
         return self._observation(), info
 
     def _reset_disturbances(self) -> None:
         """The episode's disturbances, drawn from ``self.np_random`` after the start (which they do not change)."""
-        if self.coefficient_uncertainty > 0:
+        if self.disturbance_probability < 1.0:
+            self._disturbed = bool(self.np_random.random() < self.disturbance_probability)
+        disturbed = self._disturbed
+        if self.coefficient_uncertainty > 0 and disturbed:
             self.plant_coefficients = perturb_coefficients(self._plant, self.coefficient_uncertainty, self.np_random)
-            self._k_model = self.plant_coefficients.scalar_constants
-        if self.current is not None:
+        else:
+            self.plant_coefficients = self._plant if disturbed else self.coefficients
+        self._k_model = self.plant_coefficients.scalar_constants
+        self._current_state = None
+        if self.current is not None and disturbed:
             mean_speed, mean_direction, speed, direction = self.current.draw(self.np_random)
             self._current_state = (mean_speed, mean_direction, speed, direction)
         if self._actuators is not None:
@@ -530,7 +553,7 @@ class RemusTrackingEnv(gym.Env):
         self._measure()
 
     def _measure(self) -> None:
-        noise = self.sensor_noise
+        noise = self.sensor_noise if self._disturbed else None
         self._measured = self._state if noise is None else noise.measure(self._state, self.np_random)
 
     def step(self, action):
@@ -546,7 +569,7 @@ class RemusTrackingEnv(gym.Env):
             bound = self._thrust_high if thrust >= 0.0 else -self._thrust_low
             thrust = thrust * thrust * thrust / (bound * bound)
         rudder = min(max(rudder, -self._rudder_max), self._rudder_max)
-        if self._actuators is not None:  # rate limit, lag: what the vehicle feels
+        if self._actuators is not None and self._disturbed:  # rate limit, lag: what the vehicle feels
             thrust, rudder = self._actuators.apply(thrust, rudder)
         k = self._k
         x, y, psi, u, v, r = self._state
@@ -601,6 +624,8 @@ class RemusTrackingEnv(gym.Env):
         }
         if self.sensor_noise is not None:
             info["measured_state"] = np.array(self._measured)
+        if self.disturbance_probability < 1.0:
+            info["disturbed"] = self._disturbed
         if current is not None:
             info["current"] = np.array((vcx, vcy))
         truncated = self._k >= self.episode_steps and not diverged

@@ -29,6 +29,10 @@
 #   the critics and target networks learn first). RT1: -1 589.1 while the actor is held (episodes 10-30), then
 #   -2 777.0 ten episodes after it learns again and -2 324.1 to -2 983.6 up to 100: a critic that has re-learned its
 #   values under the disturbances still leads the actor away. RT2 not run.
+# - ddpg-mixed: ddpg-randomised with half its episodes in still water (env option disturbance_probability 0.5:
+#   each reset draws whether the episode has the combined disturbances), from scratch, 150 episodes: the
+#   still-water episodes teach it to track at the rate of the still-water runs, the others what the disturbances
+#   do. Evaluated under the disturbances on every start, as the other variants.
 # Evaluated beside every controller: python -m sb3_mpqdpg.robustness (docs/results.md, Robustness).
 name: robust
 episodes: 150
@@ -41,6 +45,8 @@ eval_seed: 0
 env_kwargs: {observation: tracking, reward: log}
 variants:
   ddpg-randomised: {algo: ddpg, conf: zoo_configs/ddpg.yml, scenario: combined}
+  ddpg-mixed:
+    {algo: ddpg, conf: zoo_configs/ddpg.yml, scenario: combined, env_kwargs: {disturbance_probability: 0.5}}
   ddpg-finetuned:
     algo: ddpg
     conf: zoo_configs/ddpg.yml

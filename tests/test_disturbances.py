@@ -189,6 +189,27 @@ def test_every_scenario_starts_from_the_nominal_starts_and_is_seeded(name):
     pickle.loads(pickle.dumps(env.unwrapped))  # runs save their env
 
 
+def test_a_mixture_runs_a_share_of_its_episodes_in_still_water_each_the_nominal_episode_bit_for_bit():
+    kwargs = dict(trajectory="RT2", observation="tracking", reward="log")
+    nominal = RemusTrackingEnv(**kwargs)
+    disturbed = RemusTrackingEnv(**kwargs, **scenario_kwargs("combined"))
+    mixed = RemusTrackingEnv(**kwargs, **scenario_kwargs("combined"), disturbance_probability=0.3)
+    flags = [mixed.reset(seed=seed)[1]["disturbed"] for seed in range(200)]
+    assert 0.2 < np.mean(flags) < 0.4
+    calm, stormy = flags.index(False), flags.index(True)
+    for (o1, r1, s1), (o2, r2, s2) in zip(_rollout(mixed, calm), _rollout(nominal, calm), strict=True):
+        assert np.array_equal(o1, o2) and r1 == r2 and np.array_equal(s1, s2)
+    assert mixed.plant_coefficients == mixed.coefficients
+    rolled, rough = _rollout(mixed, stormy), _rollout(nominal, stormy)
+    assert rolled[0][2].tolist() == rough[0][2].tolist()  # the same start, then the disturbances
+    assert not np.array_equal(rolled[-1][2], rough[-1][2]) and mixed.plant_coefficients != mixed.coefficients
+    # every episode disturbed (the default, no draw) or none: the full scenario and the nominal env, bit for bit
+    for p, same in ((1.0, disturbed), (0.0, nominal)):
+        env = RemusTrackingEnv(**kwargs, **scenario_kwargs("combined"), disturbance_probability=p)
+        for (o1, r1, s1), (o2, r2, s2) in zip(_rollout(env, 3), _rollout(same, 3), strict=True):
+            assert np.array_equal(o1, o2) and r1 == r2 and np.array_equal(s1, s2)
+
+
 def test_no_admissible_option_makes_the_integrator_produce_a_non_finite_state():
     # every option at an admissible extreme, full random inputs: the vehicle may leave the envelope (the episode
     # then ends, diverged), but one step of the default integrator from any state it reaches stays finite
@@ -245,6 +266,9 @@ def test_an_env_pickled_before_sensor_noise_existed_measures_its_true_state():
         (dict(max_rudder_rate=-1.0), "max_rudder_rate"),
         (dict(max_rudder_rate=0.0), "max_rudder_rate"),
         (dict(thrust_time_constant=-0.5), "thrust_time_constant"),
+        (dict(disturbance_probability=1.5), "disturbance_probability"),
+        (dict(disturbance_probability=-0.1), "disturbance_probability"),
+        (dict(disturbance_probability=float("nan")), "disturbance_probability"),
     ],
 )
 def test_bad_disturbance_options_are_refused_by_name(kwargs, match):

@@ -728,3 +728,26 @@ def test_critic_warmup_holds_the_actor_while_the_critics_learn(tmp_path):
     (tmp_path / "mpqdpg.yml").write_text(mpqdpg)
     with pytest.raises(ValueError, match="variant 'held': critic_warmup needs algo in"):
         load_spec(tmp_path / "mpqdpg.yml")
+
+
+def test_a_mixture_trains_partly_in_still_water_and_is_evaluated_under_its_disturbances(tmp_path):
+    import csv
+
+    from envs.scenarios import scenario_kwargs
+    from sb3_mpqdpg.evaluate import run_controllers
+
+    (tmp_path / "mix.yml").write_text(
+        "name: mix\nepisodes: 1\nseeds: [0]\ntrajectories: [RT1]\ncheckpoint_every: 1\neval_every: 1\n"
+        "eval_episodes: 1\neval_seed: 0\nenv_kwargs: {episode_steps: 20, observation: tracking, reward: log}\n"
+        "variants:\n  calm: {algo: ddpg, conf: zoo_configs/ddpg.yml, scenario: sensor-noise,\n"
+        "         env_kwargs: {disturbance_probability: 0.0}, hyperparams: {learning_starts: 1000}}\n"
+    )
+    run_spec(load_spec(tmp_path / "mix.yml"), tmp_path / "out", executor="serial")  # no update: the saved policy
+    folder = tmp_path / "out" / "RT1" / "calm" / "seed_0"
+    with open(folder / "eval.csv") as f:
+        evaluated = float(next(csv.DictReader(f))["eval_reward"])
+    model = f"ddpg:{folder / 'model.zip'}"
+    noisy, calm = (run_controllers([model], "RemusTracking-RT1-v0", [(0, None)], {"episode_steps": 20, **kwargs})
+                   for kwargs in (scenario_kwargs("sensor-noise"), {}))  # fmt: skip
+    assert evaluated == pytest.approx(next(iter(noisy.values()))[0].total_reward, rel=1e-9)
+    assert evaluated != pytest.approx(next(iter(calm.values()))[0].total_reward, rel=1e-6)

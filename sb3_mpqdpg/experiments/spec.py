@@ -35,7 +35,9 @@ episodes; a mapping such as ``{RT1: 1500, RT2: 2000}`` gives each trajectory's r
 critics and target networks learn: a fine-tuned critic re-learns its values before the actor follows it; SB3's
 ``ddpg`` and ``td3``),
 ``scenario`` (the env options of one of the robustness scenarios, :data:`envs.scenarios.SCENARIOS`, e.g.
-``combined``: a robust agent trained under them; between the spec's ``env_kwargs`` and the variant's) and
+``combined``: a robust agent trained under them; between the spec's ``env_kwargs`` and the variant's; with the
+env option ``disturbance_probability: p`` a run trains on a mixture, a share ``1 - p`` of its episodes in still
+water, and is evaluated under the disturbances on every start) and
 ``reward_scale``: the rewards the algorithm learns from are multiplied by it, while every reported total reward stays in the paper's units (the
 scaling wraps the env outside SB3's ``Monitor``).
 

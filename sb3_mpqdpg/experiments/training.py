@@ -186,9 +186,11 @@ def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild:
         model = algo("MlpPolicy", env, seed=cfg.seed, device="cpu", tensorboard_log=str(folder / "tensorboard"), **params)
         if cfg.init_from is not None:  # fine-tuning: a saved model's weights (its optimizers' moments restart)
             model.set_parameters(str(REPO_ROOT / cfg.init_from), exact_match=True, device="cpu")
-    eval_env = gym.make(cfg.env_id, **env_kwargs)
+    # evaluated on the same options, a mixture's disturbances on every start (its still-water episodes are training's)
+    eval_kwargs = {key: value for key, value in env_kwargs.items() if key != "disturbance_probability"}
+    eval_env = gym.make(cfg.env_id, **eval_kwargs)
     # a generalist's other trajectories, on the same options and starts (eval_<trajectory>.csv)
-    other_envs = {t: gym.make(f"RemusTracking-{t}-v0", **env_kwargs) for t in cfg.eval_trajectories}
+    other_envs = {t: gym.make(f"RemusTracking-{t}-v0", **eval_kwargs) for t in cfg.eval_trajectories}
     starts = eval_starts(cfg)
     best_file = folder / "best_eval.npz"
 
