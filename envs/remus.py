@@ -19,8 +19,11 @@ form, which is what a simulator needs to be fast. A test holds the two forms equ
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, fields
-from functools import cached_property
+from functools import cached_property, lru_cache
+from math import cos, sin
+from types import FunctionType
 
 import numpy as np
 
@@ -153,13 +156,12 @@ def input_matrix(phi: np.ndarray, coeffs: RemusCoefficients) -> np.ndarray:
     return np.array([[1.0, 0.0], [0.0, coeffs.Yuud * u * u], [0.0, coeffs.Nuud * u * u]])
 
 
-def _rhs(psi, u, v, r, thrust, rudder, k, cos=math.cos, sin=math.sin):
+def _rhs(psi, u, v, r, thrust, rudder, k):
     """Scalar right-hand side of eq. (1)-(2): returns (xdot, ydot, psidot, udot, vdot, rdot).
 
-    Plain float arithmetic: for a 6-state model this is many times faster than small numpy
-    matrix products, and it is the hot path of the simulator. Only arithmetic, ``abs``, ``cos`` and
-    ``sin`` are used, so symbolic types (CasADi ``SX``/``MX`` with their ``cos``/``sin``) go
-    through it too: that is how the NMPC controller gets the exact same model.
+    Plain arithmetic, ``abs``, ``cos`` and ``sin`` only: for a 6-state model many times faster than small numpy
+    matrix products, and it is the hot path of the simulator. Symbolic types go through the same code with their
+    own ``cos`` and ``sin`` (:func:`_symbolic_model`): that is how the NMPC controller gets the exact same model.
     """
     (i11, i22, i23, i32, i33, kv, kr, ku, Xu, Xuu,
      Yv, Yuv, Yvv, Yr, Yur, Yrr, Yuud, Nv, Nuv, Nvv, Nr, Nur, Nrr, Nuud) = k  # fmt: skip
@@ -175,6 +177,56 @@ def _rhs(psi, u, v, r, thrust, rudder, k, cos=math.cos, sin=math.sin):
     cs = cos(psi)
     sn = sin(psi)
     return (cs * u - sn * v, sn * u + cs * v, r, i11 * f1, i22 * f2 + i23 * f3, i32 * f2 + i33 * f3)
+
+
+def _integrate(x, y, psi, u, v, r, thrust, rudder, dt, k, euler, substeps):
+    """The state after ``dt``: ``substeps`` Euler steps (``euler``) or classical Runge-Kutta steps of :func:`_rhs`."""
+    h = dt / substeps
+    if euler:
+        for _ in range(substeps):
+            dx, dy, dpsi, du, dv, dr = _rhs(psi, u, v, r, thrust, rudder, k)
+            x, y, psi, u, v, r = x + h * dx, y + h * dy, psi + h * dpsi, u + h * du, v + h * dv, r + h * dr
+        return x, y, psi, u, v, r
+    h2 = 0.5 * h
+    h6 = h / 6.0
+    for _ in range(substeps):
+        a = _rhs(psi, u, v, r, thrust, rudder, k)
+        b = _rhs(psi + h2 * a[2], u + h2 * a[3], v + h2 * a[4], r + h2 * a[5], thrust, rudder, k)
+        c = _rhs(psi + h2 * b[2], u + h2 * b[3], v + h2 * b[4], r + h2 * b[5], thrust, rudder, k)
+        d = _rhs(psi + h * c[2], u + h * c[3], v + h * c[4], r + h * c[5], thrust, rudder, k)
+        x += h6 * (a[0] + 2.0 * (b[0] + c[0]) + d[0])
+        y += h6 * (a[1] + 2.0 * (b[1] + c[1]) + d[1])
+        psi += h6 * (a[2] + 2.0 * (b[2] + c[2]) + d[2])
+        u += h6 * (a[3] + 2.0 * (b[3] + c[3]) + d[3])
+        v += h6 * (a[4] + 2.0 * (b[4] + c[4]) + d[4])
+        r += h6 * (a[5] + 2.0 * (b[5] + c[5]) + d[5])
+    return x, y, psi, u, v, r
+
+
+def _compiled() -> Callable:
+    """:func:`_integrate` on floats compiled by numba (cached on disk; no fast-math, so the same operations in the
+    same order as the interpreter's and the same bits: tests/test_remus_model.py), ~8x faster; the interpreted
+    function where numba is not installed."""
+    global _rhs
+    try:
+        from numba import njit
+        from numba.extending import register_jitable
+    except ImportError:  # pragma: no cover - numba is a dependency
+        return _integrate
+    _rhs = register_jitable(_rhs)  # the same function, also callable from compiled code
+    return njit(cache=True)(_integrate)
+
+
+_integrate_float = _compiled()
+
+
+@lru_cache(maxsize=8)
+def _symbolic_model(cos: Callable, sin: Callable) -> tuple[Callable, Callable]:
+    """:func:`_rhs` and :func:`_integrate`, the same code with ``cos`` and ``sin`` of a symbolic type (CasADi's)."""
+    names = {**globals(), "cos": cos, "sin": sin}
+    rhs = FunctionType(_rhs.__code__, names, "_rhs")
+    names["_rhs"] = rhs
+    return rhs, FunctionType(_integrate.__code__, names, "_integrate")
 
 
 def state_derivative(
@@ -218,24 +270,8 @@ def integrate(
 
 
 def integrate_unchecked(x, y, psi, u, v, r, thrust, rudder, dt, k, method, substeps, cos=math.cos, sin=math.sin):
-    """:func:`integrate` without argument checks (the simulator's hot path; symbolic types too)."""
-    h = dt / substeps
-    if method == "euler":
-        for _ in range(substeps):
-            dx, dy, dpsi, du, dv, dr = _rhs(psi, u, v, r, thrust, rudder, k, cos, sin)
-            x, y, psi, u, v, r = x + h * dx, y + h * dy, psi + h * dpsi, u + h * du, v + h * dv, r + h * dr
-        return x, y, psi, u, v, r
-    h2 = 0.5 * h
-    h6 = h / 6.0
-    for _ in range(substeps):
-        a = _rhs(psi, u, v, r, thrust, rudder, k, cos, sin)
-        b = _rhs(psi + h2 * a[2], u + h2 * a[3], v + h2 * a[4], r + h2 * a[5], thrust, rudder, k, cos, sin)
-        c = _rhs(psi + h2 * b[2], u + h2 * b[3], v + h2 * b[4], r + h2 * b[5], thrust, rudder, k, cos, sin)
-        d = _rhs(psi + h * c[2], u + h * c[3], v + h * c[4], r + h * c[5], thrust, rudder, k, cos, sin)
-        x += h6 * (a[0] + 2.0 * (b[0] + c[0]) + d[0])
-        y += h6 * (a[1] + 2.0 * (b[1] + c[1]) + d[1])
-        psi += h6 * (a[2] + 2.0 * (b[2] + c[2]) + d[2])
-        u += h6 * (a[3] + 2.0 * (b[3] + c[3]) + d[3])
-        v += h6 * (a[4] + 2.0 * (b[4] + c[4]) + d[4])
-        r += h6 * (a[5] + 2.0 * (b[5] + c[5]) + d[5])
-    return x, y, psi, u, v, r
+    """:func:`integrate` without argument checks (the simulator's hot path; symbolic types too, with their
+    ``cos`` and ``sin``)."""
+    if cos is math.cos and sin is math.sin:
+        return _integrate_float(x, y, psi, u, v, r, thrust, rudder, dt, k, method == "euler", substeps)
+    return _symbolic_model(cos, sin)[1](x, y, psi, u, v, r, thrust, rudder, dt, k, method == "euler", substeps)

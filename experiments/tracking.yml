@@ -66,6 +66,7 @@
 # - avg1e-4-gamma0.98: the discount at 0.98 instead of the paper's 0.99, a horizon of ~5 s instead of ~10 s. MPQ-DPG
 #   bootstraps from its live critics (no target networks), and gamma is the contraction of that bootstrap: a
 #   shorter horizon halves the scale of the values the critics must resolve a 0.2 m lag against.
+# - avg1e-4-gamma0.95: the discount at 0.95 (a ~2 s horizon), whether a shorter one goes further.
 # The comparison under the same formulation (env options), RT1 and RT2, three seeds each:
 # - td3, ddpg: SB3's own TD3 and DDPG as they are (zoo_configs/td3.yml, ddpg.yml: the paper's networks,
 #   noise, buffer and batch, SB3's learning rate 1e-3 for actor and critic, target networks).
@@ -116,6 +117,8 @@ variants:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, policy_kwargs: "dict(net_arch=[400, 300], critic_layer_norm=True)"}}
   mpqdpg-n2-avg1e-4-gamma0.98:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98}}
+  mpqdpg-n2-avg1e-4-gamma0.95:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.95}}
   td3: {algo: td3, conf: zoo_configs/td3.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   ddpg: {algo: ddpg, conf: zoo_configs/ddpg.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n4-avg1e-4:

@@ -155,3 +155,21 @@ def test_integrate_rejects_bad_arguments():
         integrate((0,) * 6, (0, 0), 0.1, method="rk45")
     with pytest.raises(ValueError, match="substeps"):
         integrate((0,) * 6, (0, 0), 0.1, substeps=0)
+
+
+@pytest.mark.parametrize("method, substeps", [("rk4", 2), ("rk4", 1), ("euler", 1), ("euler", 10)])
+def test_the_compiled_model_is_the_interpreted_one_to_the_bit(method, substeps):
+    # the simulator steps floats through numba's compilation of the model; the interpreter runs the same code
+    # (the symbolic path's, here with math's cos and sin): the same operations in the same order, the same bits
+    from envs.remus import _integrate_float, _symbolic_model
+
+    assert hasattr(_integrate_float, "py_func")  # compiled (numba is a dependency), not the interpreted function
+    interpreted = _symbolic_model(math.cos, math.sin)[1]
+    k = RemusCoefficients().scalar_constants
+    rng = np.random.default_rng(0)
+    scale = np.array([30.0, 30.0, 4.0, 2.5, 1.0, 1.0])
+    for _ in range(2000):
+        state = [float(s) for s in rng.uniform(-1.0, 1.0, 6) * scale]
+        tau = [float(rng.uniform(-MAX_THRUST, MAX_THRUST)), float(rng.uniform(-MAX_RUDDER, MAX_RUDDER))]
+        euler = method == "euler"
+        assert _integrate_float(*state, *tau, 0.1, k, euler, substeps) == interpreted(*state, *tau, 0.1, k, euler, substeps)
