@@ -61,6 +61,12 @@ INTEGRAL_SCALE = 1.0
 RANDOM_POSITION_BOUNDS = ((-250.0, 250.0), (-250.0, 250.0))
 
 
+def _clipped(values: list[float]) -> np.ndarray:
+    """``values`` clipped to [-1, 1], then cast to float32 (clipped before the cast: a diverged state does not
+    overflow float32): ``np.clip`` and ``astype``'s numbers, in plain floats, a few microseconds sooner a step."""
+    return np.array([-1.0 if z < -1.0 else 1.0 if z > 1.0 else z for z in values], dtype=np.float32)
+
+
 class RemusTrackingEnv(gym.Env):
     """Track a reference trajectory with the underactuated REMUS AUV (Sections II, III and V).
 
@@ -280,6 +286,7 @@ class RemusTrackingEnv(gym.Env):
         self.obs_high = np.array([xh, yh, math.pi, vel[0][1], vel[1][1], vel[2][1], xh, yh, xh, yh])
         self._obs_center = 0.5 * (self.obs_high + self.obs_low)
         self._obs_half = 0.5 * (self.obs_high - self.obs_low)
+        self._obs_affine = self._affine()  # the same, as floats
         n_obs = 10 if self.observation == "paper" else 2 * (1 + len(self.lookahead)) + 7
         if self.observation == "tracking":
             n_obs += 2 * (self.fine_scale is not None) + 2 * (self.integral_time is not None)
@@ -434,6 +441,12 @@ class RemusTrackingEnv(gym.Env):
     def __setstate__(self, state: dict) -> None:  # an env pickled before sensor noise existed measured its state
         self.__dict__.update(state)
         self.__dict__.setdefault("_measured", self.__dict__.get("_state", (0.0,) * 6))
+        if "_obs_center" in self.__dict__:  # and one pickled before the observation's affine map was kept as floats
+            self.__dict__.setdefault("_obs_affine", self._affine())
+
+    def _affine(self) -> tuple[tuple[float, float], ...]:
+        """The paper observation's (centre, half range) per component, as floats."""
+        return tuple(zip(self._obs_center.tolist(), self._obs_half.tolist(), strict=True))
 
     def thrust_command(self, thrust: float | np.ndarray) -> float | np.ndarray:
         """The first action that gives ``thrust`` (N, within the bounds): the thrust itself, or under
@@ -461,7 +474,8 @@ class RemusTrackingEnv(gym.Env):
         k = self._k
         if self.observation == "tracking":
             return self._tracking_observation(k)
-        return self.normalize_observation((*self._measured, *self._ref_list[k], *self._ref_list[k + 1]))
+        raw = (*self._measured, *self._ref_list[k], *self._ref_list[k + 1])  # normalize_observation's, on floats
+        return _clipped([(value - centre) / half for value, (centre, half) in zip(raw, self._obs_affine, strict=True)])
 
     def _tracking_observation(self, k: int) -> np.ndarray:
         x, y, psi, u, v, r = self._measured
@@ -484,8 +498,7 @@ class RemusTrackingEnv(gym.Env):
         su, sv, sr = TRACKING_VELOCITY_SCALES
         relative = psi - math.atan2(vy, vx) if vx or vy else 0.0
         obs += [u / su, v / sv, r / sr, math.cos(relative), math.sin(relative)]
-        obs = np.array(obs, dtype=np.float64)  # clipped before the cast: a diverged state does not overflow float32
-        return obs.clip(-1.0, 1.0, out=obs).astype(np.float32)
+        return _clipped(obs)
 
     # ------------------------------------------------------------------ gymnasium API
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
