@@ -241,10 +241,11 @@ def test_an_env_pickled_before_sensor_noise_existed_measures_its_true_state():
     env.step([10.0, 0.0])
     state = env.__getstate__() if hasattr(env, "__getstate__") else dict(env.__dict__)
     state = dict(state)
-    del state["_measured"]
+    del state["_measured"], state["_obs_affine"]  # nor kept the observation's affine map as floats
     old = RemusTrackingEnv.__new__(RemusTrackingEnv)
-    old.__setstate__(state)
+    old.__setstate__(pickle.loads(pickle.dumps(state)))
     np.testing.assert_array_equal(old.measured_state, env.state)
+    np.testing.assert_array_equal(old.step([10.0, 0.0])[0], env.step([10.0, 0.0])[0])
 
 
 @pytest.mark.parametrize(
