@@ -116,7 +116,7 @@ variants:
   mpqdpg-n2-avg1e-4-ln:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, policy_kwargs: "dict(net_arch=[400, 300], critic_layer_norm=True)"}}
   mpqdpg-n2-avg1e-4-gamma0.98:
-    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98}}
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n2-avg1e-4-gamma0.95:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.95}}
   td3: {algo: td3, conf: zoo_configs/td3.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
