@@ -154,7 +154,7 @@ def run_episodes(controller: Any, env: gym.Env, starts: list[tuple[int | None, d
 
 def _without_checkers(env: gym.Env) -> gym.Env:
     """``env`` without the wrappers ``gym.make`` adds that only check calls (they change no observation,
-    reward or ending): a step costs ~17 us, and they would add as much again."""
+    reward or ending): a step costs ~9 us, and they add ~0.5 us to each."""
     from gymnasium.wrappers import OrderEnforcing, PassiveEnvChecker
 
     while isinstance(env, (OrderEnforcing, PassiveEnvChecker)):
