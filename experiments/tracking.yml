@@ -67,6 +67,9 @@
 #   bootstraps from its live critics (no target networks), and gamma is the contraction of that bootstrap: a
 #   shorter horizon halves the scale of the values the critics must resolve a 0.2 m lag against.
 # - avg1e-4-gamma0.95: the discount at 0.95 (a ~2 s horizon), whether a shorter one goes further.
+# Kept: gamma0.98 (x LOS-PID, median 100-150: 1.27, 1.05 against avg1e-4's 1.42, 1.29; gamma0.95 1.10, 1.32,
+# learning later), run on RT2 and a third seed.
+# - avg1e-4-gamma0.98-thrust0.08: the two levers that each moved the settled error, together.
 # The comparison under the same formulation (env options), RT1 and RT2, three seeds each:
 # - td3, ddpg: SB3's own TD3 and DDPG as they are (zoo_configs/td3.yml, ddpg.yml: the paper's networks,
 #   noise, buffer and batch, SB3's learning rate 1e-3 for actor and critic, target networks).
@@ -117,6 +120,8 @@ variants:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, policy_kwargs: "dict(net_arch=[400, 300], critic_layer_norm=True)"}}
   mpqdpg-n2-avg1e-4-gamma0.98:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
+  mpqdpg-n2-avg1e-4-gamma0.98-thrust0.08:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, noise_std: [0.08, 0.32]}}
   mpqdpg-n2-avg1e-4-gamma0.95:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.95}}
   td3: {algo: td3, conf: zoo_configs/td3.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}

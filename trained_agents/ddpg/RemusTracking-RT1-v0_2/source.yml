@@ -1,0 +1,22 @@
+spec: robust
+variant: ddpg-mixed
+algo: ddpg
+conf: ddpg.yml
+hyperparams: {}
+reward_scale: 1.0
+trajectory: RT1
+seed: 0
+episode: 110
+timesteps: 110000
+eval_reward: -4332.199607033823
+eval_episodes: 20
+run_episodes_so_far: 150
+fixed_start_replay:
+  total_reward: -1964.502
+  rms_error: 1.292
+  max_error: 4.773
+  tracking_cost: 1669.365
+  effort_cost: 295.137
+  settled_rms_error: 0.833
+  lag: 0.296
+  offset: -0.511
