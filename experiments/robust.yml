@@ -32,7 +32,10 @@
 # - ddpg-mixed: ddpg-randomised with half its episodes in still water (env option disturbance_probability 0.5:
 #   each reset draws whether the episode has the combined disturbances), from scratch, 150 episodes: the
 #   still-water episodes teach it to track at the rate of the still-water runs, the others what the disturbances
-#   do. Evaluated under the disturbances on every start, as the other variants.
+#   do. Evaluated under the disturbances on every start, as the other variants. It learns where ddpg-randomised
+#   did not, but not far, and swings: best -4 332.2 on RT1 at episode 110 (-444 350.3 at 120) and -17 797.1 on RT2
+#   at 130 (-332 904.2 at 150); the still-water agents score -1 589.1 to -1 966.5 and -2 513.3 to -4 139.8 under
+#   the same disturbances. Its best policies are the published robust agents (trained_agents/ddpg/*_2).
 # Evaluated beside every controller: python -m sb3_mpqdpg.robustness (docs/results.md, Robustness).
 name: robust
 episodes: 150

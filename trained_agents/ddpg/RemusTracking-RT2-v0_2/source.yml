@@ -1,0 +1,22 @@
+spec: robust
+variant: ddpg-mixed
+algo: ddpg
+conf: ddpg.yml
+hyperparams: {}
+reward_scale: 1.0
+trajectory: RT2
+seed: 0
+episode: 130
+timesteps: 130000
+eval_reward: -17797.103127850824
+eval_episodes: 20
+run_episodes_so_far: 150
+fixed_start_replay:
+  total_reward: -7496.858
+  rms_error: 2.698
+  max_error: 4.564
+  tracking_cost: 7279.905
+  effort_cost: 216.954
+  settled_rms_error: 2.871
+  lag: 0.845
+  offset: 0.879
