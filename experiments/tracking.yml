@@ -70,7 +70,8 @@
 # gamma0.98 on RT1: x LOS-PID (median 100-150) 1.27, 1.05 against avg1e-4's 1.42, 1.29; gamma0.95 1.10, 1.32,
 # learning later. Run on RT2: 13.45 (seed 0 tracked only from episode 130) and 1.61 against 1.52 and 1.34, so
 # kept for RT1 only; the third seeds were not run.
-# - avg1e-4-gamma0.98-thrust0.08: the two levers that each moved the settled error, together.
+# - avg1e-4-gamma0.98-thrust0.08: the two levers that each moved the settled error, together. Not kept: 1.11 on
+#   seed 0, and seed 1 had not learned by episode 150 (180.93; best -15 430.3 at 100).
 # The comparison under the same formulation (env options), RT1 and RT2, three seeds each:
 # - td3, ddpg: SB3's own TD3 and DDPG as they are (zoo_configs/td3.yml, ddpg.yml: the paper's networks,
 #   noise, buffer and batch, SB3's learning rate 1e-3 for actor and critic, target networks).
