@@ -205,15 +205,14 @@ def _integrate(x, y, psi, u, v, r, thrust, rudder, dt, k, euler, substeps):
 
 def _compiled() -> Callable:
     """:func:`_integrate` on floats compiled by numba (cached on disk; no fast-math, so the same operations in the
-    same order as the interpreter's and the same bits: tests/test_remus_model.py), ~8x faster; the interpreted
-    function where numba is not installed."""
-    global _rhs
+    same order as the interpreter's and the same bits: tests/test_remus_model.py): a call costs 2-3 us instead of
+    ~8 us, nearly all of it numba's dispatch. The interpreted function where numba is not installed."""
     try:
         from numba import njit
         from numba.extending import register_jitable
     except ImportError:  # pragma: no cover - numba is a dependency
         return _integrate
-    _rhs = register_jitable(_rhs)  # the same function, also callable from compiled code
+    register_jitable(_rhs)  # _rhs stays itself, and compiled code may call it
     return njit(cache=True)(_integrate)
 
 
