@@ -284,9 +284,7 @@ class RemusTrackingEnv(gym.Env):
         vel = VELOCITY_BOUNDS
         self.obs_low = np.array([xl, yl, -math.pi, vel[0][0], vel[1][0], vel[2][0], xl, yl, xl, yl])
         self.obs_high = np.array([xh, yh, math.pi, vel[0][1], vel[1][1], vel[2][1], xh, yh, xh, yh])
-        self._obs_center = 0.5 * (self.obs_high + self.obs_low)
-        self._obs_half = 0.5 * (self.obs_high - self.obs_low)
-        self._obs_affine = self._affine()  # the same, as floats
+        self._obs_affine = self._affine()  # normalize_observation's map, as floats
         n_obs = 10 if self.observation == "paper" else 2 * (1 + len(self.lookahead)) + 7
         if self.observation == "tracking":
             n_obs += 2 * (self.fine_scale is not None) + 2 * (self.integral_time is not None)
@@ -441,12 +439,13 @@ class RemusTrackingEnv(gym.Env):
     def __setstate__(self, state: dict) -> None:  # an env pickled before sensor noise existed measured its state
         self.__dict__.update(state)
         self.__dict__.setdefault("_measured", self.__dict__.get("_state", (0.0,) * 6))
-        if "_obs_center" in self.__dict__:  # and one pickled before the observation's affine map was kept as floats
+        if "obs_low" in self.__dict__:  # and one pickled before the observation's affine map was kept as floats
             self.__dict__.setdefault("_obs_affine", self._affine())
 
     def _affine(self) -> tuple[tuple[float, float], ...]:
-        """The paper observation's (centre, half range) per component, as floats."""
-        return tuple(zip(self._obs_center.tolist(), self._obs_half.tolist(), strict=True))
+        """The paper observation's (centre, half range) per component, as floats (normalize_observation)."""
+        centre, half = 0.5 * (self.obs_high + self.obs_low), 0.5 * (self.obs_high - self.obs_low)
+        return tuple(zip(centre.tolist(), half.tolist(), strict=True))
 
     def thrust_command(self, thrust: float | np.ndarray) -> float | np.ndarray:
         """The first action that gives ``thrust`` (N, within the bounds): the thrust itself, or under
@@ -463,19 +462,14 @@ class RemusTrackingEnv(gym.Env):
 
     def normalize_observation(self, raw: np.ndarray) -> np.ndarray:
         """Map a raw state vector (eq. 11 layout) to the [-1, 1] observation, clipping outside the bounds."""
-        obs = np.array(raw, dtype=np.float64)
-        obs -= self._obs_center
-        obs /= self._obs_half
-        np.minimum(obs, 1.0, out=obs)
-        np.maximum(obs, -1.0, out=obs)
-        return obs.astype(np.float32)
+        pairs = zip(raw, self._obs_affine, strict=True)
+        return _clipped([(float(value) - centre) / half for value, (centre, half) in pairs])
 
     def _observation(self) -> np.ndarray:
         k = self._k
         if self.observation == "tracking":
             return self._tracking_observation(k)
-        raw = (*self._measured, *self._ref_list[k], *self._ref_list[k + 1])  # normalize_observation's, on floats
-        return _clipped([(value - centre) / half for value, (centre, half) in zip(raw, self._obs_affine, strict=True)])
+        return self.normalize_observation((*self._measured, *self._ref_list[k], *self._ref_list[k + 1]))
 
     def _tracking_observation(self, k: int) -> np.ndarray:
         x, y, psi, u, v, r = self._measured
