@@ -72,6 +72,19 @@
 # and 1.34, so kept for RT1 only; RT2's seed 2 was not run.
 # - avg1e-4-gamma0.98-thrust0.08: the two levers that each moved the settled error, together. Not kept: 1.11 on
 #   seed 0, and seed 1 had not learned by episode 150 (180.93; best -15 430.3 at 100).
+# - avg1e-4-normal0.58: Gaussian exploration noise instead of the paper's OU, at the OU's stationary standard
+#   deviation (0.32 / sqrt(2 * 0.15) = 0.58): the same spread of actions at a state, without OU's slow drift,
+#   which keeps the vehicle off the path (the buffer holds few transitions near it).
+# - avg3e-5-gamma0.98: gamma0.98's training to the bit, acting with an actor average of a ~33-episode time
+#   constant instead of ~10 (gamma0.98's live actors 1.40, 1.24, 1.12 against its average's 1.27, 1.05, 1.12).
+# Neither was kept: normal0.58 had not learned by episode 80 on either seed (best -23 059.5 and -16 405.2;
+# avg1e-4 -212.5 and -231.4 at 80), stopped there; like ou0.16, less drift means no learning within the budget.
+# avg3e-5-gamma0.98: 1.28, 1.03 against gamma0.98's 1.27, 1.05: the longer average lags (-359.7 and -224.2 at
+# episode 100) and ends where the shorter one does.
+# - avg1e-4-gamma0.98-batch256: minibatches of 256 instead of the paper's 64 over gamma0.98 (SB3's usual size):
+#   gamma0.98's seed 2 still improves at episode 150, and a quarter of the gradient noise per step is a way to
+#   more precise critics without more bootstraps (two gradient steps per env step did not learn). Not kept: 1.27,
+#   1.17 against 1.27, 1.05, learning later (episodes 50 and 70), at 1.8x the wall time.
 # The comparison under the same formulation (env options), RT1 and RT2, three seeds each:
 # - td3, ddpg: SB3's own TD3 and DDPG as they are (zoo_configs/td3.yml, ddpg.yml: the paper's networks,
 #   noise, buffer and batch, SB3's learning rate 1e-3 for actor and critic, target networks).
@@ -126,6 +139,12 @@ variants:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, noise_std: [0.08, 0.32]}}
   mpqdpg-n2-avg1e-4-gamma0.95:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.95}, seeds: [0, 1, 2]}
+  mpqdpg-n2-avg1e-4-normal0.58:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, noise_type: normal, noise_std: 0.58}}
+  mpqdpg-n2-avg3e-5-gamma0.98:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.00003, gamma: 0.98}}
+  mpqdpg-n2-avg1e-4-gamma0.98-batch256:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, batch_size: 256}}
   td3: {algo: td3, conf: zoo_configs/td3.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   ddpg: {algo: ddpg, conf: zoo_configs/ddpg.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n4-avg1e-4:
