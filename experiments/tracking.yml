@@ -68,8 +68,8 @@
 #   shorter horizon halves the scale of the values the critics must resolve a 0.2 m lag against.
 # - avg1e-4-gamma0.95: the discount at 0.95 (a ~2 s horizon), whether a shorter one goes further.
 # gamma0.98 on RT1: x LOS-PID (median 100-150) 1.27, 1.05, 1.12 against avg1e-4's 1.42, 1.29, 1.16; gamma0.95
-# 1.10, 1.32, 1.20, learning later. Run on RT2: 13.45 (seed 0 tracked only from episode 130) and 1.61 against 1.52
-# and 1.34, so kept for RT1 only; RT2's seed 2 was not run.
+# 1.10, 1.32, 1.20, learning later. Run on RT2: 13.45 (seed 0 tracked only from episode 130), 1.61 and 1.92 against
+# 1.52, 1.34 and 3.59, so kept for RT1 only.
 # - avg1e-4-gamma0.98-thrust0.08: the two levers that each moved the settled error, together. Not kept: 1.11 on
 #   seed 0, and seed 1 had not learned by episode 150 (180.93; best -15 430.3 at 100).
 # - avg1e-4-normal0.58: Gaussian exploration noise instead of the paper's OU, at the OU's stationary standard
