@@ -90,6 +90,7 @@
 #   noise, buffer and batch, SB3's learning rate 1e-3 for actor and critic, target networks).
 # - mpqdpg-n4-avg1e-4: n = m = 4; mpqdpg-n2-random-avg1e-4: the critic chosen at random, not by EABE
 #   (the paper's ablation).
+# n4 on RT2 tracked on seed 2 only, from episode 120 (4.51 x LOS-PID over 100-150); seeds 0 and 1 not by 150.
 # The generalist, mpqdpg-n2-avg1e-4-general: avg1e-4 trained on RemusTracking-Random-v0 (a new reference
 # at every reset: circles, spirals, sines, lines; docs/environment.md), evaluated on random references
 # (eval.csv) and on RT1 and RT2, which it never trains on (eval_RT1.csv, eval_RT2.csv).
