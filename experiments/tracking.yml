@@ -91,6 +91,7 @@
 # - mpqdpg-n4-avg1e-4: n = m = 4; mpqdpg-n2-random-avg1e-4: the critic chosen at random, not by EABE
 #   (the paper's ablation).
 # n4 on RT2 tracked on seed 2 only, from episode 120 (4.51 x LOS-PID over 100-150); seeds 0 and 1 not by 150.
+# random on RT2: seed 0 not learned by 90 (stopped); seeds 1 and 2 1.58 and 1.55, as close as EABE's 1.52, 1.34, 3.59.
 # The generalist, mpqdpg-n2-avg1e-4-general: avg1e-4 trained on RemusTracking-Random-v0 (a new reference
 # at every reset: circles, spirals, sines, lines; docs/environment.md), evaluated on random references
 # (eval.csv) and on RT1 and RT2, which it never trains on (eval_RT1.csv, eval_RT2.csv).
