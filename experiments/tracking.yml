@@ -78,7 +78,7 @@
 # - avg3e-5-gamma0.98: gamma0.98's training to the bit, acting with an actor average of a ~33-episode time
 #   constant instead of ~10 (gamma0.98's live actors 1.40, 1.24, 1.12 against its average's 1.27, 1.05, 1.12).
 # Neither was kept: normal0.58 had not learned by episode 80 on either seed (best -23 059.5 and -16 405.2;
-# avg1e-4 -212.5 and -231.4 at 80), stopped there; like ou0.16, less drift means no learning within the budget.
+# avg1e-4 -212.5 and -231.4 at 80), stopped there; like ou0.16, it points to the OU's drift as what makes it learn early.
 # avg3e-5-gamma0.98: 1.28, 1.03 against gamma0.98's 1.27, 1.05: the longer average lags (-359.7 and -224.2 at
 # episode 100) and ends where the shorter one does.
 # - avg1e-4-gamma0.98-batch256: minibatches of 256 instead of the paper's 64 over gamma0.98 (SB3's usual size):
