@@ -148,6 +148,11 @@ class RemusTrackingEnv(gym.Env):
         policy's resolution where the vehicle cruises (1-7 N of the 86 N) two to six times finer.
         ``info["tau"]`` and the reward hold the thrust; controllers that compute a thrust send
         :meth:`thrust_command` of it.
+    :param action_repeat: ours, control periods each action is held for (default 1, the paper's: a new action every
+        ``Ts``). With ``k > 1`` the policy decides every ``k Ts`` seconds and a ``step`` advances ``k`` periods
+        (fewer at the episode's end or a divergence): its reward, ``paper_reward``, ``tracking_cost`` and
+        ``effort_cost`` are the sums over those periods, ``info["periods"]`` holds each period's ``info``, and an
+        episode has :attr:`decision_steps` steps. Totals stay eq. (15)'s over all ``episode_steps`` periods.
     :param render_mode: ``"rgb_array"`` or ``"human"``.
 
     **Tracking observation** (``observation="tracking"``, ours; ``2 (1 + L) + 7`` values, L look-aheads,
@@ -174,6 +179,7 @@ class RemusTrackingEnv(gym.Env):
     integral_time: float | None = None
     random_families: tuple[str, ...] = RANDOM_FAMILIES
     thrust_map: str = "linear"
+    action_repeat: int = 1
     _random_reference: bool = False
     # disturbances (ours), off: also for envs pickled before they existed
     current: OceanCurrent | None = None
@@ -215,6 +221,7 @@ class RemusTrackingEnv(gym.Env):
         thrust_time_constant: float | None = None,
         thrust_map: str = "linear",
         disturbance_probability: float = 1.0,
+        action_repeat: int = 1,
     ):
         super().__init__()
         self._init_kwargs = dict(
@@ -225,7 +232,7 @@ class RemusTrackingEnv(gym.Env):
             cost_scale=cost_scale, fine_scale=fine_scale, integral_time=integral_time, random_families=random_families,
             current=current, coefficient_uncertainty=coefficient_uncertainty, plant_coefficients=plant_coefficients,
             sensor_noise=sensor_noise, max_rudder_rate=max_rudder_rate, thrust_time_constant=thrust_time_constant,
-            thrust_map=thrust_map, disturbance_probability=disturbance_probability,
+            thrust_map=thrust_map, disturbance_probability=disturbance_probability, action_repeat=action_repeat,
         )  # fmt: skip
         self._check_formulation(observation, lookahead, position_scale, reward, cost_scale)
         self._check_precision_channels(fine_scale, integral_time)
@@ -250,6 +257,9 @@ class RemusTrackingEnv(gym.Env):
         # the error average's decay per control period (integral_time): exp(-Ts / integral_time)
         self._integral_decay = None if self.integral_time is None else math.exp(-self.Ts / self.integral_time)
         self.episode_steps = int(episode_steps)
+        if not (isinstance(action_repeat, (int, np.integer)) and not isinstance(action_repeat, bool) and action_repeat >= 1):
+            raise ValueError(f"action_repeat must be an integer >= 1 (control periods per action), got {action_repeat!r}")
+        self.action_repeat = int(action_repeat)
         self.integrator = integrator
         self.substeps = int(substeps)
         self.coefficients = coefficients if coefficients is not None else RemusCoefficients()
@@ -422,6 +432,11 @@ class RemusTrackingEnv(gym.Env):
         return RemusTrackingEnv(**{**self._init_kwargs, **overrides})
 
     @property
+    def decision_steps(self) -> int:
+        """Steps (actions) in an episode that does not diverge: ``episode_steps / action_repeat``, rounded up."""
+        return -(-self.episode_steps // self.action_repeat)
+
+    @property
     def time(self) -> float:
         """Time of the current state in seconds."""
         return self._k * self.Ts
@@ -570,6 +585,22 @@ class RemusTrackingEnv(gym.Env):
         thrust, rudder = float(action[0]), float(action[1])
         if not (math.isfinite(thrust) and math.isfinite(rudder)):
             raise ValueError(f"action must be finite, got {action}")
+        if self.action_repeat == 1:
+            return self._period(thrust, rudder)
+        total, periods = 0.0, []
+        for _ in range(self.action_repeat):  # the action held (action_repeat): the periods' rewards and costs summed
+            obs, reward, terminated, truncated, info = self._period(thrust, rudder)
+            total += reward
+            periods.append(info)
+            if terminated or truncated:
+                break
+        info = {**info, "periods": periods}
+        for key in ("paper_reward", "tracking_cost", "effort_cost"):
+            info[key] = sum(period[key] for period in periods)
+        return obs, total, terminated, truncated, info
+
+    def _period(self, thrust: float, rudder: float):
+        """One control period of ``Ts`` under the (finite) action ``[thrust, rudder]``: ``step``'s five values."""
         # sat(), eq. (4)
         thrust = min(max(thrust, self._thrust_low), self._thrust_high)
         if self.thrust_map == "cubic":  # the saturated command c to b (c / b)^3, b the bound on c's side

@@ -85,6 +85,19 @@
 #   gamma0.98's seed 2 still improves at episode 150, and a quarter of the gradient noise per step is a way to
 #   more precise critics without more bootstraps (two gradient steps per env step did not learn). Not kept: 1.27,
 #   1.17 against 1.27, 1.05, learning later (episodes 50 and 70), at 1.8x the wall time.
+# - avg1e-4-nstep5: five-step returns (MPQDPG(n_steps=5), SB3's NStepReplayBuffer) over avg1e-4: a tenth of a second
+#   per control period makes one step's bootstrap carry nearly the whole value, from critics without target networks;
+#   five steps bootstrap half a second later, from the rewards actually earned in between. Not kept: seed 0 had not
+#   learned by episode 150 (79.87; best -12 307.2), seed 1 1.28 against avg1e-4's 1.42, 1.29.
+# - avg1e-4-ddpglike: SB3's DDPG's three stabilisers together over avg1e-4 (no critic L2, the actors' learning rate
+#   at 1e-3, target networks with tau 0.005): each alone made MPQ-DPG learn later, and DDPG with all three settles
+#   closer to the path (0.11 m against 0.20 m). Not kept: 1.35, 1.15 (DDPG's seeds 0 and 1: 1.33, 1.11), tracking
+#   from episodes 50 and 60: with DDPG's stabilisers MPQ-DPG reads as DDPG does, no closer.
+# - avg1e-4-repeat2: each action held for two control periods (the env's action_repeat=2, ours), so a decision's effect
+#   on the value is twice one period's (Tallec et al. 2019: critics resolve an action's effect least well at small time
+#   steps); the discount at 0.98 per decision and actor_averaging at 2e-4 keep avg1e-4's horizon in seconds and its
+#   average's time constant in episodes. Not kept: 65.34 and 205.79, not learned within the budget (seed 0 came below
+#   -1 000 only at episode 150, -690.0; seed 1 -34 017.5 at best), with half the gradient steps of an episode.
 # The comparison under the same formulation (env options), RT1 and RT2, three seeds each:
 # - td3, ddpg: SB3's own TD3 and DDPG as they are (zoo_configs/td3.yml, ddpg.yml: the paper's networks,
 #   noise, buffer and batch, SB3's learning rate 1e-3 for actor and critic, target networks).
@@ -147,6 +160,14 @@ variants:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.00003, gamma: 0.98}}
   mpqdpg-n2-avg1e-4-gamma0.98-batch256:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, batch_size: 256}}
+  mpqdpg-n2-avg1e-4-nstep5:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, n_steps: 5}}
+  mpqdpg-n2-avg1e-4-gamma0.98-300:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98}, episodes: 300, seeds: [1, 2]}
+  mpqdpg-n2-avg1e-4-ddpglike:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005}}
+  mpqdpg-n2-avg1e-4-repeat2:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0002, gamma: 0.98}, env_kwargs: {action_repeat: 2}}
   td3: {algo: td3, conf: zoo_configs/td3.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   ddpg: {algo: ddpg, conf: zoo_configs/ddpg.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n4-avg1e-4:

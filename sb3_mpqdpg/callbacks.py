@@ -68,8 +68,9 @@ class TrackingMetricsCallback(BaseCallback):
         for i, info in enumerate(infos):
             if "tracking_error" not in info:
                 continue
-            self._errors[i].append(info["tracking_error"])
-            self._taus[i].append(info["tau"])
+            for period in info.get("periods", (info,)):  # action_repeat > 1: every control period
+                self._errors[i].append(period["tracking_error"])
+                self._taus[i].append(period["tau"])
             self._rewards[i] += info.get("paper_reward", rewards[i])  # eq. (15), whatever the training reward
             if dones[i]:
                 metrics = episode_metrics(np.array(self._errors[i]), np.array(self._taus[i]), self._low, self._high)

@@ -25,7 +25,8 @@ SETTLING_TIME = 20.0
 class EpisodeRecord:
     """One episode. ``state`` and ``reference`` have K + 1 rows (t_0 .. t_K); the per-step arrays
     (``tracking_error``: e_k, the error each reward charged; ``tau``; ``rewards``; ``observations``,
-    what the controller was given at each step) have K rows."""
+    what the controller was given at each step) have K rows, one per control period (also where the env
+    holds each action for several, ``action_repeat``)."""
 
     t: np.ndarray
     state: np.ndarray
@@ -102,14 +103,16 @@ class _Recorder:
         self.diverged = False
 
     def step(self, obs: np.ndarray, reward: float, info: dict) -> None:
-        self.observations.append(self.obs)
+        periods = info.get("periods")  # an env with action_repeat > 1: one row per control period
+        for period in (info,) if periods is None else periods:
+            self.observations.append(self.obs)
+            self.times.append(period["t"])
+            self.states.append(period["state"])
+            self.refs.append(period["reference"])
+            self.errors.append(period["tracking_error"])
+            self.taus.append(period["tau"])
+            self.rewards.append(period.get("paper_reward", reward))  # eq. (15), whatever the env's training reward
         self.obs = obs
-        self.times.append(info["t"])
-        self.states.append(info["state"])
-        self.refs.append(info["reference"])
-        self.errors.append(info["tracking_error"])
-        self.taus.append(info["tau"])
-        self.rewards.append(info.get("paper_reward", reward))  # eq. (15), whatever the env's training reward
         self.diverged = bool(info["diverged"])
 
     def record(self) -> EpisodeRecord:

@@ -177,6 +177,9 @@ def test_rt2_reference_velocity_feeds_forward():
         ({"observation": "tracking", "integral_time": -2.0}, "integral_time"),
         ({"integral_time": 10.0}, "integral_time"),  # a channel of the tracking observation only
         ({"thrust_map": "quadratic"}, "thrust_map"),
+        ({"action_repeat": 0}, "action_repeat"),
+        ({"action_repeat": 1.5}, "action_repeat"),
+        ({"action_repeat": True}, "action_repeat"),
     ],
 )
 def test_bad_formulation_arguments_name_themselves(kwargs, named):
@@ -275,3 +278,46 @@ def test_controllers_track_the_same_under_either_thrust_map(name):
     # actions are float32 (SB3's): a command's rounding is three times the thrust's in the cube, ~2e-7 a step
     np.testing.assert_allclose(totals["cubic"], totals["linear"], rtol=1e-6)
     assert thrusts.max() > 1.0  # the cubic env received commands, the vehicle felt the controller's thrust
+
+
+@pytest.mark.parametrize(("repeat", "episode_steps"), [(2, 40), (3, 40)])
+def test_a_held_action_is_that_action_sent_for_each_of_its_periods(repeat, episode_steps):
+    held = RemusTrackingEnv("RT1", action_repeat=repeat, episode_steps=episode_steps, **TRACKING)
+    plain = RemusTrackingEnv("RT1", episode_steps=episode_steps, **TRACKING)
+    assert held.decision_steps == math.ceil(episode_steps / repeat)
+    held.reset(seed=4)
+    plain.reset(seed=4)
+    steps, done = 0, False
+    for action in _actions(held.decision_steps, seed=1):
+        obs, reward, terminated, truncated, info = held.step(action)
+        steps += 1
+        periods = []
+        for _ in range(repeat):
+            plain_obs, plain_reward, plain_terminated, plain_truncated, plain_info = plain.step(action)
+            periods.append((plain_reward, plain_info))
+            if plain_terminated or plain_truncated:
+                break
+        np.testing.assert_array_equal(obs, plain_obs)
+        assert (terminated, truncated) == (plain_terminated, plain_truncated)
+        assert len(info["periods"]) == len(periods)  # the last step is short where the periods do not divide
+        assert reward == pytest.approx(sum(r for r, _ in periods), rel=1e-12)
+        for key in ("paper_reward", "tracking_cost", "effort_cost"):
+            assert info[key] == pytest.approx(sum(i[key] for _, i in periods), rel=1e-12)
+        np.testing.assert_array_equal(info["state"], plain_info["state"])
+        done = terminated or truncated
+        if done:
+            break
+    assert done and truncated and steps == held.decision_steps
+
+
+def test_an_episode_of_held_actions_is_recorded_period_by_period_in_paper_units():
+    class Constant:  # the same action at every step: the held env's episode is the plain env's
+        def predict(self, obs, state=None, episode_start=None, deterministic=True):
+            return np.array([6.0, 0.02]), None
+
+    held = run_episode(Constant(), RemusTrackingEnv("RT2", action_repeat=4, episode_steps=300, **TRACKING), seed=2)
+    plain = run_episode(Constant(), RemusTrackingEnv("RT2", episode_steps=300, **TRACKING), seed=2)
+    assert held.tracking_error.shape == plain.tracking_error.shape == (300, 2)
+    assert held.total_reward == pytest.approx(plain.total_reward, rel=1e-12)
+    assert held.summary() == pytest.approx(plain.summary(), rel=1e-12)
+    np.testing.assert_array_equal(held.state, plain.state)

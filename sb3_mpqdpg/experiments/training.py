@@ -169,7 +169,7 @@ def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild:
         env = Monitor(gym.make(cfg.env_id, **env_kwargs))  # totals in the paper's units ...
         if cfg.reward_scale != 1.0:  # ... whatever the algorithm learns from
             env = gym.wrappers.TransformReward(env, lambda r: cfg.reward_scale * r)
-    steps_per_episode = env.unwrapped.episode_steps
+    steps_per_episode = env.unwrapped.decision_steps  # steps of the algorithm (action_repeat)
     if resumed:
         model = algo.load(ckpt / "model.zip", env=env, device="cpu", tensorboard_log=str(folder / "tensorboard"))
         model.load_replay_buffer(ckpt / "replay_buffer.pkl")
@@ -223,7 +223,7 @@ def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild:
                 self._hold_actor()
             info = self.locals["infos"][0]
             if "tracking_error_norm" in info:
-                self.errors.append(info["tracking_error_norm"])
+                self.errors += [period["tracking_error_norm"] for period in info.get("periods", (info,))]
                 self.paper_total += info["paper_reward"]
             if not self.locals["dones"][0]:
                 return True
