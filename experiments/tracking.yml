@@ -98,6 +98,10 @@
 #   steps); the discount at 0.98 per decision and actor_averaging at 2e-4 keep avg1e-4's horizon in seconds and its
 #   average's time constant in episodes. Not kept: 65.34 and 205.79, not learned within the budget (seed 0 came below
 #   -1 000 only at episode 150, -690.0; seed 1 -34 017.5 at best), with half the gradient steps of an episode.
+# - avg1e-4-gamma0.98-300: gamma0.98 to 300 episodes (the stretch goal's budget) on its two closest seeds; its first
+#   150 episodes are gamma0.98's run. Medians (x LOS-PID) over 150-200, 200-250, 250-300: seed 1 1.00 (-186.2),
+#   1.16, 1.09; seed 2 1.11, 1.05, 1.17: at LOS-PID's level, not past it, and not held.
+# - avg1e-4-gamma0.98-ddpglike: the discount and DDPG's stabilisers together, RT1's two closest levers at 150 episodes.
 # The comparison under the same formulation (env options), RT1 and RT2, three seeds each:
 # - td3, ddpg: SB3's own TD3 and DDPG as they are (zoo_configs/td3.yml, ddpg.yml: the paper's networks,
 #   noise, buffer and batch, SB3's learning rate 1e-3 for actor and critic, target networks).
@@ -168,6 +172,8 @@ variants:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005}}
   mpqdpg-n2-avg1e-4-repeat2:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0002, gamma: 0.98}, env_kwargs: {action_repeat: 2}}
+  mpqdpg-n2-avg1e-4-gamma0.98-ddpglike:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005}}
   td3: {algo: td3, conf: zoo_configs/td3.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   ddpg: {algo: ddpg, conf: zoo_configs/ddpg.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n4-avg1e-4:
