@@ -102,6 +102,9 @@
 #   150 episodes are gamma0.98's run. Medians (x LOS-PID) over 150-200, 200-250, 250-300: seed 1 1.00 (-186.2),
 #   1.16, 1.09; seed 2 1.11, 1.05, 1.17: at LOS-PID's level, not past it, and not held.
 # - avg1e-4-gamma0.98-ddpglike: the discount and DDPG's stabilisers together, RT1's two closest levers at 150 episodes.
+#   RT1 1.14, 1.07, 1.07 (tracking from episodes 40, 60, 40): the closest three seeds yet, each ahead of DDPG's 1.33,
+#   1.11, 1.12, none past LOS-PID. RT2 seed 1 2.06 (avg1e-4 1.34): held at one constant policy from episode 20 to 70
+#   (-2 707 629.3 at every evaluation of 20-50), tracking only from 120; RT2's other seeds not run.
 # The comparison under the same formulation (env options), RT1 and RT2, three seeds each:
 # - td3, ddpg: SB3's own TD3 and DDPG as they are (zoo_configs/td3.yml, ddpg.yml: the paper's networks,
 #   noise, buffer and batch, SB3's learning rate 1e-3 for actor and critic, target networks).
@@ -173,7 +176,7 @@ variants:
   mpqdpg-n2-avg1e-4-repeat2:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0002, gamma: 0.98}, env_kwargs: {action_repeat: 2}}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike:
-    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005}}
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   td3: {algo: td3, conf: zoo_configs/td3.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   ddpg: {algo: ddpg, conf: zoo_configs/ddpg.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n4-avg1e-4:
