@@ -61,6 +61,12 @@ INTEGRAL_SCALE = 1.0
 RANDOM_POSITION_BOUNDS = ((-250.0, 250.0), (-250.0, 250.0))
 
 
+def step_periods(info: dict[str, Any]) -> tuple[dict[str, Any], ...] | list[dict[str, Any]]:
+    """The ``info`` of each control period a ``step`` advanced: ``info["periods"]`` where the env holds an action
+    for several (``action_repeat > 1``), else ``(info,)``."""
+    return info.get("periods", (info,))
+
+
 def _clipped(values: list[float]) -> np.ndarray:
     """``values`` clipped to [-1, 1], then cast to float32 (clipped before the cast: a diverged state does not
     overflow float32): ``np.clip`` and ``astype``'s numbers, in plain floats, a few microseconds sooner a step."""

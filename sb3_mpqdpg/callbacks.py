@@ -24,6 +24,7 @@ import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.logger import Figure, TensorBoardOutputFormat
 
+from envs.remus_tracking import step_periods
 from envs.trajectories import PAPER_FIXED_START
 from sb3_mpqdpg.rollout import EpisodeRecord, run_episode, run_episodes
 
@@ -68,7 +69,7 @@ class TrackingMetricsCallback(BaseCallback):
         for i, info in enumerate(infos):
             if "tracking_error" not in info:
                 continue
-            for period in info.get("periods", (info,)):  # action_repeat > 1: every control period
+            for period in step_periods(info):  # every control period (action_repeat)
                 self._errors[i].append(period["tracking_error"])
                 self._taus[i].append(period["tau"])
             self._rewards[i] += info.get("paper_reward", rewards[i])  # eq. (15), whatever the training reward

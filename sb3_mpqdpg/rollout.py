@@ -16,6 +16,8 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from envs.remus_tracking import step_periods
+
 #: When the start's transient counts as over for :meth:`EpisodeRecord.settled` (s; ours): on RT1 every classical
 #: controller and published agent is within 0.75 m of its reference from 10 s on, from each of the 20 random starts.
 SETTLING_TIME = 20.0
@@ -103,8 +105,7 @@ class _Recorder:
         self.diverged = False
 
     def step(self, obs: np.ndarray, reward: float, info: dict) -> None:
-        periods = info.get("periods")  # an env with action_repeat > 1: one row per control period
-        for period in (info,) if periods is None else periods:
+        for period in step_periods(info):  # one row per control period (action_repeat)
             self.observations.append(self.obs)
             self.times.append(period["t"])
             self.states.append(period["state"])

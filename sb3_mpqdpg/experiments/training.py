@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from envs.remus_tracking import step_periods
 from envs.trajectories import PAPER_FIXED_START
 from sb3_mpqdpg.algorithms import algorithm_class
 from sb3_mpqdpg.experiments.checkpoints import (
@@ -223,7 +224,7 @@ def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild:
                 self._hold_actor()
             info = self.locals["infos"][0]
             if "tracking_error_norm" in info:
-                self.errors += [period["tracking_error_norm"] for period in info.get("periods", (info,))]
+                self.errors += [period["tracking_error_norm"] for period in step_periods(info)]
                 self.paper_total += info["paper_reward"]
             if not self.locals["dones"][0]:
                 return True
