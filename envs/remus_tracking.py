@@ -159,6 +159,14 @@ class RemusTrackingEnv(gym.Env):
         (fewer at the episode's end or a divergence): its reward, ``paper_reward``, ``tracking_cost`` and
         ``effort_cost`` are the sums over those periods, ``info["periods"]`` holds each period's ``info``, and an
         episode has :attr:`decision_steps` steps. Totals stay eq. (15)'s over all ``episode_steps`` periods.
+    :param residual: ours, a classical controller's name (``"los-pid"``, ``"nmpc"``, ... of
+        :data:`envs.controllers.CONTROLLERS`) or None (off, the default): the action is then a correction to that
+        controller's. In each control period the applied action is ``sat(u_c + residual_scale * a)``, ``u_c`` what
+        the controller (built on this env, :func:`envs.controllers.make_controller`) sends at the measured state,
+        ``a`` the action, in the same Box; ``a = 0`` is the controller itself. ``info["base_action"]`` is ``u_c``,
+        and the observation ends with ``u_c`` over the action bounds (2 more values). A residual policy
+        (Johannink et al., 2019; Silver et al., 2018) on top of a controller, ours.
+    :param residual_scale: ``residual``'s gain on the action (default 1: the correction can span the whole Box).
     :param render_mode: ``"rgb_array"`` or ``"human"``.
 
     **Tracking observation** (``observation="tracking"``, ours; ``2 (1 + L) + 7`` values, L look-aheads,
@@ -186,6 +194,10 @@ class RemusTrackingEnv(gym.Env):
     random_families: tuple[str, ...] = RANDOM_FAMILIES
     thrust_map: str = "linear"
     action_repeat: int = 1
+    residual: str | None = None
+    residual_scale: float = 1.0
+    _residual_controller: Any = None
+    _base: np.ndarray | None = None  # the residual controller's action at the current state (cached)
     _random_reference: bool = False
     # disturbances (ours), off: also for envs pickled before they existed
     current: OceanCurrent | None = None
@@ -228,6 +240,8 @@ class RemusTrackingEnv(gym.Env):
         thrust_map: str = "linear",
         disturbance_probability: float = 1.0,
         action_repeat: int = 1,
+        residual: str | None = None,
+        residual_scale: float = 1.0,
     ):
         super().__init__()
         self._init_kwargs = dict(
@@ -239,6 +253,7 @@ class RemusTrackingEnv(gym.Env):
             current=current, coefficient_uncertainty=coefficient_uncertainty, plant_coefficients=plant_coefficients,
             sensor_noise=sensor_noise, max_rudder_rate=max_rudder_rate, thrust_time_constant=thrust_time_constant,
             thrust_map=thrust_map, disturbance_probability=disturbance_probability, action_repeat=action_repeat,
+            residual=residual, residual_scale=residual_scale,
         )  # fmt: skip
         self._check_formulation(observation, lookahead, position_scale, reward, cost_scale)
         self._check_precision_channels(fine_scale, integral_time)
@@ -304,6 +319,8 @@ class RemusTrackingEnv(gym.Env):
         n_obs = 10 if self.observation == "paper" else 2 * (1 + len(self.lookahead)) + 7
         if self.observation == "tracking":
             n_obs += 2 * (self.fine_scale is not None) + 2 * (self.integral_time is not None)
+        self._set_residual(residual, residual_scale)
+        n_obs += 2 * (self.residual is not None)
         self.observation_space = spaces.Box(-1.0, 1.0, shape=(n_obs,), dtype=np.float32)
 
         self._state: tuple[float, ...] = (0.0,) * 6
@@ -368,6 +385,25 @@ class RemusTrackingEnv(gym.Env):
         self.sensor_noise = SensorNoise.from_option(sensor_noise)
         actuators = Actuators(max_rudder_rate, thrust_time_constant, self.Ts)
         self._actuators = actuators if actuators.active else None
+
+    def _set_residual(self, residual, residual_scale) -> None:
+        from envs.controllers import CONTROLLERS, make_controller  # the controllers are built on this env
+
+        if residual is not None and residual not in CONTROLLERS:
+            raise ValueError(f"residual must be None (off) or one of {sorted(CONTROLLERS)}, got {residual!r}")
+        if not (isinstance(residual_scale, (int, float)) and not isinstance(residual_scale, bool)
+                and math.isfinite(residual_scale) and residual_scale > 0):  # fmt: skip
+            raise ValueError(f"residual_scale must be a positive finite number, got {residual_scale!r}")
+        self.residual, self.residual_scale = residual, float(residual_scale)
+        self._residual_controller = None if residual is None else make_controller(residual, self)
+        self._base = None
+
+    def _base_action(self) -> np.ndarray:
+        """``residual``'s controller's action at the current (measured) state, computed once per state."""
+        if self._base is None:
+            action, _ = self._residual_controller.predict(np.zeros(2))
+            self._base = np.asarray(action, dtype=np.float64)
+        return self._base
 
     def _set_reference(self, reference: Trajectory) -> None:
         self.reference = reference
@@ -489,8 +525,14 @@ class RemusTrackingEnv(gym.Env):
     def _observation(self) -> np.ndarray:
         k = self._k
         if self.observation == "tracking":
-            return self._tracking_observation(k)
-        return self.normalize_observation((*self._measured, *self._ref_list[k], *self._ref_list[k + 1]))
+            obs = self._tracking_observation(k)
+        else:
+            obs = self.normalize_observation((*self._measured, *self._ref_list[k], *self._ref_list[k + 1]))
+        if self.residual is None:
+            return obs
+        low, high = self.action_space.low, self.action_space.high  # the controller's action over the bounds
+        base = (2.0 * self._base_action() - (high + low)) / (high - low)
+        return np.concatenate([obs, np.clip(base, -1.0, 1.0).astype(np.float32)])
 
     def _tracking_observation(self, k: int) -> np.ndarray:
         x, y, psi, u, v, r = self._measured
@@ -544,6 +586,7 @@ class RemusTrackingEnv(gym.Env):
         state[2] = wrap_angle(state[2])
         self._state = tuple(float(s) for s in state)
         self._k = 0
+        self._base = None
         self._reset_disturbances()
         self._path = [(self._state[0], self._state[1])]
         self._integral = (float(self._ref[0][0] - self._measured[0]), float(self._ref[0][1] - self._measured[1]))
@@ -607,6 +650,11 @@ class RemusTrackingEnv(gym.Env):
 
     def _period(self, thrust: float, rudder: float):
         """One control period of ``Ts`` under the (finite) action ``[thrust, rudder]``: ``step``'s five values."""
+        base = None
+        if self.residual is not None:  # the action corrects the controller's (residual)
+            base = self._base_action()
+            thrust = float(base[0]) + self.residual_scale * thrust
+            rudder = float(base[1]) + self.residual_scale * rudder
         # sat(), eq. (4)
         thrust = min(max(thrust, self._thrust_low), self._thrust_high)
         if self.thrust_map == "cubic":  # the saturated command c to b (c / b)^3, b the bound on c's side
@@ -645,6 +693,7 @@ class RemusTrackingEnv(gym.Env):
         )
         if finite:  # a non-finite state is never shown: the last finite one stays
             self._state = (new[0], new[1], wrap_angle(new[2]), new[3], new[4], new[5])
+        self._base = None
         self._measure()
         if self.integral_time is not None:
             a = self._integral_decay
@@ -672,6 +721,8 @@ class RemusTrackingEnv(gym.Env):
             info["disturbed"] = self._disturbed
         if current is not None:
             info["current"] = np.array((vcx, vcy))
+        if base is not None:
+            info["base_action"] = base.copy()
         truncated = self._k >= self.episode_steps and not diverged
         if self.render_mode == "human":
             self.render()

@@ -180,6 +180,10 @@ def test_rt2_reference_velocity_feeds_forward():
         ({"action_repeat": 0}, "action_repeat"),
         ({"action_repeat": 1.5}, "action_repeat"),
         ({"action_repeat": True}, "action_repeat"),
+        ({"residual": "pid"}, "residual"),
+        ({"residual": "los-pid", "residual_scale": 0.0}, "residual_scale"),
+        ({"residual": "los-pid", "residual_scale": math.nan}, "residual_scale"),
+        ({"residual": "los-pid", "residual_scale": True}, "residual_scale"),
     ],
 )
 def test_bad_formulation_arguments_name_themselves(kwargs, named):
@@ -321,3 +325,45 @@ def test_an_episode_of_held_actions_is_recorded_period_by_period_in_paper_units(
     assert held.total_reward == pytest.approx(plain.total_reward, rel=1e-12)
     assert held.summary() == pytest.approx(plain.summary(), rel=1e-12)
     np.testing.assert_array_equal(held.state, plain.state)
+
+
+@pytest.mark.parametrize(("name", "repeat"), [("RT1", 1), ("RT2", 1), ("RT1", 3)])
+def test_a_zero_residual_is_the_controller_itself(name, repeat):
+    from envs.controllers import LOSPID
+
+    plain = RemusTrackingEnv(name, episode_steps=300, **TRACKING)
+    residual = RemusTrackingEnv(name, episode_steps=300, residual="los-pid", residual_scale=0.3, action_repeat=repeat,
+                                **TRACKING)  # fmt: skip
+    assert residual.observation_space.shape == (21,)
+    controller = LOSPID(plain)
+    obs, _ = plain.reset(seed=5)
+    residual_obs, _ = residual.reset(seed=5)
+    np.testing.assert_array_equal(residual_obs[:-2], obs)
+    plain_total, residual_total, done = 0.0, 0.0, False
+    while not done:
+        residual_obs, _, terminated, truncated, info = residual.step(np.zeros(2))
+        residual_total += info["paper_reward"]
+        done = terminated or truncated
+        for period in info.get("periods") or (info,):
+            action, _ = controller.predict(obs)
+            np.testing.assert_array_equal(period["base_action"], action)
+            obs, _, _, _, plain_info = plain.step(action)
+            plain_total += plain_info["paper_reward"]
+            np.testing.assert_array_equal(period["state"], plain_info["state"])
+    np.testing.assert_array_equal(residual_obs[:-2], obs)
+    assert residual_total == pytest.approx(plain_total, rel=1e-12) and plain.time == residual.time == 30.0
+
+
+def test_a_residual_moves_the_controllers_action_by_its_scale_within_the_saturation():
+    env = RemusTrackingEnv("RT2", residual="los-pid", residual_scale=0.5, **TRACKING)
+    obs, _ = env.reset(seed=1)
+    low, high = env.action_space.low, env.action_space.high
+    for action in _actions(50, seed=3):
+        obs, _, _, _, info = env.step(action)
+        base = info["base_action"]
+        np.testing.assert_allclose(info["tau"], np.clip(base + 0.5 * action, low, high), rtol=1e-7)  # float32 bounds
+        assert np.all(np.abs(obs) <= 1.0)
+    # the observation's last two values: the controller's action at the new state over the bounds
+    _, _, _, _, info = env.step(np.zeros(2))
+    np.testing.assert_allclose(obs[-2:], np.clip((2 * info["base_action"] - (high + low)) / (high - low), -1, 1),
+                               rtol=1e-6)  # fmt: skip
