@@ -724,10 +724,18 @@ def test_critic_warmup_holds_the_actor_while_the_critics_learn(tmp_path):
         assert same == [actor_held] * len(same)  # every actor weight as loaded, or every one moved
         critics = zip(trained.critic.parameters(), source.critic.parameters(), strict=True)
         assert not all(th.equal(a, b) for a, b in critics)  # the critics learn either way
-    mpqdpg = (tmp_path / "warmup.yml").read_text().replace("td3", "mpqdpg")  # its actors' loss: autograd.grad
-    (tmp_path / "mpqdpg.yml").write_text(mpqdpg)
-    with pytest.raises(ValueError, match="variant 'held': critic_warmup needs algo in"):
-        load_spec(tmp_path / "mpqdpg.yml")
+    from sb3_mpqdpg import MPQDPG
+
+    mpqdpg = (tmp_path / "warmup.yml").read_text().replace("td3", "mpqdpg")  # the published agent acts with an average
+    (tmp_path / "mpqdpg.yml").write_text(mpqdpg.replace("learning_starts: 5", "learning_starts: 5, actor_averaging: 0.0001"))
+    run_spec(load_spec(tmp_path / "mpqdpg.yml"), tmp_path / "out_mpqdpg", executor="serial")
+    source = MPQDPG.load(REPO / published.replace("td3", "mpqdpg").format(env_id="RemusTracking-RT1-v0"), device="cpu")
+    for name, actor_held in (("held", True), ("free", False)):  # MPQ-DPG's actors' loss goes through autograd.grad
+        trained = MPQDPG.load(tmp_path / "out_mpqdpg" / "RT1" / name / "seed_0" / "model.zip", device="cpu")
+        same = [th.equal(a, b) for a, b in zip(trained.actor.parameters(), source.actor.parameters(), strict=True)]
+        assert all(same) if actor_held else not any(same[-2:])  # the drawn actors' last layers move when free
+        critics = zip(trained.critic.parameters(), source.critic.parameters(), strict=True)
+        assert not all(th.equal(a, b) for a, b in critics)
 
 
 def test_a_mixture_trains_partly_in_still_water_and_is_evaluated_under_its_disturbances(tmp_path):

@@ -32,8 +32,8 @@ episodes; a mapping such as ``{RT1: 1500, RT2: 2000}`` gives each trajectory's r
 ``env_kwargs`` (merged over the spec's), ``init_from`` (a saved model, repository-relative, ``{env_id}`` and
 ``{trajectory}`` filled in per row, whose weights the run starts from: fine-tuning a published agent),
 ``critic_warmup`` (env steps after ``learning_starts`` during which the actor's weights are held and only the
-critics and target networks learn: a fine-tuned critic re-learns its values before the actor follows it; SB3's
-``ddpg`` and ``td3``),
+critics and target networks learn: a fine-tuned critic re-learns its values before the actor follows it, or a
+residual policy's critics learn the controller's values before its correction moves; every algorithm),
 ``scenario`` (the env options of one of the robustness scenarios, :data:`envs.scenarios.SCENARIOS`, e.g.
 ``combined``: a robust agent trained under them; between the spec's ``env_kwargs`` and the variant's; with the
 env option ``disturbance_probability: p`` a run trains on a mixture, a share ``1 - p`` of its episodes in still
@@ -80,10 +80,6 @@ def repo_relative(path: str | Path) -> str:
     """``path`` as the repository names it: relative to its root where it lies inside, else as given."""
     resolved = Path(path).resolve()
     return (resolved.relative_to(REPO_ROOT) if resolved.is_relative_to(REPO_ROOT) else Path(path)).as_posix()
-
-
-#: the algorithms whose actor a run can hold for ``critic_warmup`` (an actor without gradients: SB3's TD3 family)
-WARMUP_ALGOS = ("ddpg", "td3")
 
 
 @dataclass(frozen=True)
@@ -295,9 +291,6 @@ def load_spec(path: str | Path) -> Spec:  # noqa: C901 (one check per key, each 
         if not _is_count(v.get("critic_warmup", 0), 0):
             raise ValueError(f"spec {path}: variant {name!r}: critic_warmup must be an integer >= 0 (env steps), "
                              f"got {v['critic_warmup']!r}")  # fmt: skip
-        if v.get("critic_warmup") and v["algo"] not in WARMUP_ALGOS:
-            raise ValueError(f"spec {path}: variant {name!r}: critic_warmup needs algo in {WARMUP_ALGOS} (SB3's actor "
-                             f"losses through backward), got {v['algo']!r}")  # fmt: skip
         scale = v.get("reward_scale", 1.0)
         if not (isinstance(scale, (int, float)) and scale > 0):
             raise ValueError(f"spec {path}: variant {name!r}: reward_scale must be a positive number, got {scale!r}")

@@ -308,10 +308,11 @@ class MPQDPG(OffPolicyAlgorithm):
             policy_actions = actor(obs)
             actor_loss = -self.critic.members[c](obs, policy_actions).mean()
             params = list(actor.parameters())
-            grads = th.autograd.grad(actor_loss, params)  # the critic's weight gradients are not needed
-            for param, grad in zip(params, grads, strict=True):
-                param.grad = grad
-            self.policy.actor_optimizers[a].step()
+            if all(param.requires_grad for param in params):  # an actor held with requires_grad_(False) stays
+                grads = th.autograd.grad(actor_loss, params)  # the critic's weight gradients are not needed
+                for param, grad in zip(params, grads, strict=True):
+                    param.grad = grad
+                self.policy.actor_optimizers[a].step()
             self.policy.update_actor_average()  # ours, actor_averaging (none without it)
             self.policy.update_targets()  # ours, target_tau (none without it)
             self.last_actor_index = a
