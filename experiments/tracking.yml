@@ -105,6 +105,15 @@
 #   RT1 1.14, 1.07, 1.07 (tracking from episodes 40, 60, 40): the closest three seeds yet, each ahead of DDPG's 1.33,
 #   1.11, 1.12, none past LOS-PID. RT2 seed 1 2.06 (avg1e-4 1.34): held at one constant policy from episode 20 to 70
 #   (-2 707 629.3 at every evaluation of 20-50), tracking only from 120; RT2's other seeds not run.
+# - avg1e-4-gamma0.98-ddpglike-thrust0.08: the thrust's noise at a quarter over that pair. 1.16, 1.05: the pair's level.
+# Beside the from-scratch runs, warm starts (the issue's allowance, never the headline):
+# - avg1e-4-residual0.25: the env's residual on LOS-PID (ours): the vehicle gets LOS-PID's action plus a quarter of the
+#   policy's (a zero action is LOS-PID to the bit). 1.02, 1.56: the first updates, through critics that have not
+#   learned, move it off LOS-PID (-293.7 and -331.8 at episode 10) and seed 1 does not come back.
+# - avg1e-4-residual0.25-warmup: the same with the actors held for the first 20 000 steps (critic_warmup) while the
+#   critics learn LOS-PID's values: -186.7 and -186.6 up to episode 20 (LOS-PID), then 1.02, 1.08 on RT1: at
+#   LOS-PID's level, single evaluations past it (-176.7 at 70, seed 1), none held. RT2 1.09, 1.10: worse than
+#   LOS-PID at every evaluation after the actors move (-676.0 to -877.0; LOS-PID -668.5).
 # The comparison under the same formulation (env options), RT1 and RT2, three seeds each:
 # - td3, ddpg: SB3's own TD3 and DDPG as they are (zoo_configs/td3.yml, ddpg.yml: the paper's networks,
 #   noise, buffer and batch, SB3's learning rate 1e-3 for actor and critic, target networks).
