@@ -104,7 +104,7 @@
 # - avg1e-4-gamma0.98-ddpglike: the discount and DDPG's stabilisers together, RT1's two closest levers at 150 episodes.
 #   RT1 1.14, 1.07, 1.07 (tracking from episodes 40, 60, 40): the closest three seeds yet, each ahead of DDPG's 1.33,
 #   1.11, 1.12, none past LOS-PID. RT2 seed 1 2.06 (avg1e-4 1.34): held at one constant policy from episode 20 to 70
-#   (-2 707 629.3 at every evaluation of 20-50), tracking only from 120; RT2's other seeds not run.
+#   (-2 707 629.3 at every evaluation of 20-50), tracking only from 120; seeds 0 and 2 1.39, 1.46 (avg1e-4 1.52, 3.59).
 # - avg1e-4-gamma0.98-ddpglike-thrust0.08: the thrust's noise at a quarter over that pair. 1.16, 1.05: the pair's level.
 # Beside the from-scratch runs, warm starts (the issue's allowance, never the headline):
 # - avg1e-4-residual0.25: the env's residual on LOS-PID (ours): the vehicle gets LOS-PID's action plus a quarter of the
