@@ -530,9 +530,9 @@ class RemusTrackingEnv(gym.Env):
             obs = self.normalize_observation((*self._measured, *self._ref_list[k], *self._ref_list[k + 1]))
         if self.residual is None:
             return obs
-        low, high = self.action_space.low, self.action_space.high  # the controller's action over the bounds
-        base = (2.0 * self._base_action() - (high + low)) / (high - low)
-        return np.concatenate([obs, np.clip(base, -1.0, 1.0).astype(np.float32)])
+        thrust, rudder = self._base_action().tolist()  # the controller's action over the bounds
+        lo, hi = self._thrust_low, self._thrust_high
+        return np.concatenate([obs, _clipped([(2.0 * thrust - (hi + lo)) / (hi - lo), rudder / self._rudder_max])])
 
     def _tracking_observation(self, k: int) -> np.ndarray:
         x, y, psi, u, v, r = self._measured

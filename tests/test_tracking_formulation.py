@@ -7,6 +7,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env as gym_check_env
 
 from envs import RemusTrackingEnv, rt1, rt2
+from envs.remus_tracking import step_periods
 from envs.trajectories import PAPER_TASKS
 from sb3_mpqdpg.rollout import run_episode
 
@@ -344,7 +345,7 @@ def test_a_zero_residual_is_the_controller_itself(name, repeat):
         residual_obs, _, terminated, truncated, info = residual.step(np.zeros(2))
         residual_total += info["paper_reward"]
         done = terminated or truncated
-        for period in info.get("periods") or (info,):
+        for period in step_periods(info):
             action, _ = controller.predict(obs)
             np.testing.assert_array_equal(period["base_action"], action)
             obs, _, _, _, plain_info = plain.step(action)
