@@ -120,6 +120,9 @@ class RemusTrackingEnv(gym.Env):
     :param reward: ``"paper"`` (eq. 15, the default) or ``"log"`` (ours): ``-log(1 + cost_scale * c_k)``
         with ``c_k = e_k' e_k + tau_k' H tau_k``, the paper's per-step cost.
     :param cost_scale: see ``reward="log"`` (default 1): costs above ``1 / cost_scale`` are compressed.
+    :param precision_scale: ours, ``reward="log"`` only: add the bounded precision term
+        ``-(1 - exp(-||e_k|| / precision_scale))`` (in (-1, 0], a slope of ``1 / precision_scale`` per metre at
+        the path, where eq. (15)'s ``e_k' e_k`` has none) to the training reward, in metres (e.g. 0.5; None: off).
     :param fine_scale: ours, tracking observation only: also give the error now divided by ``fine_scale``
         metres (e.g. 0.5), for resolution near the path (None: off).
     :param integral_time: ours, tracking observation only: also give the exponential average of the error
@@ -189,6 +192,7 @@ class RemusTrackingEnv(gym.Env):
     lookahead: tuple[int, ...] = (1, 5, 10, 20, 30)
     position_scale: float = 5.0
     cost_scale: float = 1.0
+    precision_scale: float | None = None
     fine_scale: float | None = None
     integral_time: float | None = None
     random_families: tuple[str, ...] = RANDOM_FAMILIES
@@ -228,6 +232,7 @@ class RemusTrackingEnv(gym.Env):
         position_scale: float = 5.0,
         reward: str = "paper",
         cost_scale: float = 1.0,
+        precision_scale: float | None = None,
         fine_scale: float | None = None,
         integral_time: float | None = None,
         random_families: tuple[str, ...] | list[str] = RANDOM_FAMILIES,
@@ -249,7 +254,7 @@ class RemusTrackingEnv(gym.Env):
             max_rudder=max_rudder, initial_state_ranges=initial_state_ranges, position_bounds=position_bounds,
             integrator=integrator, substeps=substeps, coefficients=coefficients, render_mode=render_mode,
             observation=observation, lookahead=lookahead, position_scale=position_scale, reward=reward,
-            cost_scale=cost_scale, fine_scale=fine_scale, integral_time=integral_time, random_families=random_families,
+            cost_scale=cost_scale, precision_scale=precision_scale, fine_scale=fine_scale, integral_time=integral_time, random_families=random_families,
             current=current, coefficient_uncertainty=coefficient_uncertainty, plant_coefficients=plant_coefficients,
             sensor_noise=sensor_noise, max_rudder_rate=max_rudder_rate, thrust_time_constant=thrust_time_constant,
             thrust_map=thrust_map, disturbance_probability=disturbance_probability, action_repeat=action_repeat,
@@ -257,6 +262,7 @@ class RemusTrackingEnv(gym.Env):
         )  # fmt: skip
         self._check_formulation(observation, lookahead, position_scale, reward, cost_scale)
         self._check_precision_channels(fine_scale, integral_time)
+        self._check_precision_scale(precision_scale)
         self.random_families = check_random_families(random_families)
         self._random_reference = isinstance(trajectory, str) and trajectory == "random"
         if self._random_reference and self.observation != "tracking":
@@ -372,6 +378,16 @@ class RemusTrackingEnv(gym.Env):
         self.fine_scale = None if fine_scale is None else float(fine_scale)
         self.integral_time = None if integral_time is None else float(integral_time)
         self._integral = (0.0, 0.0)  # the error's exponential average, earth frame (integral_time)
+
+    def _check_precision_scale(self, precision_scale) -> None:
+        if precision_scale is not None and not (
+            isinstance(precision_scale, (int, float)) and not isinstance(precision_scale, bool)
+            and math.isfinite(precision_scale) and precision_scale > 0
+        ):  # fmt: skip
+            raise ValueError(f"precision_scale must be None (off) or a positive finite number of metres, got {precision_scale!r}")
+        if precision_scale is not None and self.reward_mode != "log":
+            raise ValueError(f"precision_scale is a term of reward='log', got reward={self.reward_mode!r}")
+        self.precision_scale = None if precision_scale is None else float(precision_scale)
 
     def _set_disturbances(self, current, coefficient_uncertainty, plant_coefficients, sensor_noise, max_rudder_rate,
                           thrust_time_constant) -> None:  # fmt: skip
@@ -672,6 +688,8 @@ class RemusTrackingEnv(gym.Env):
         effort_cost = h11 * thrust * thrust + 2.0 * h12 * thrust * rudder + h22 * rudder * rudder
         paper_reward = -(tracking_cost + effort_cost)  # eq. (15)
         reward = paper_reward if self.reward_mode == "paper" else -math.log1p(self.cost_scale * (tracking_cost + effort_cost))
+        if self.precision_scale is not None:  # the bounded precision term (ours), steepest at the path
+            reward -= 1.0 - math.exp(-math.sqrt(tracking_cost) / self.precision_scale)
 
         new = integrate_unchecked(x, y, psi, u, v, r, thrust, rudder, self.Ts, self._k_model, self.integrator, self.substeps)
         current = self._current_state

@@ -106,6 +106,14 @@
 #   1.11, 1.12, none past LOS-PID. RT2 seed 1 2.06 (avg1e-4 1.34): held at one constant policy from episode 20 to 70
 #   (-2 707 629.3 at every evaluation of 20-50), tracking only from 120; seeds 0 and 2 1.39, 1.46 (avg1e-4 1.52, 3.59).
 # - avg1e-4-gamma0.98-ddpglike-thrust0.08: the thrust's noise at a quarter over that pair. 1.16, 1.05: the pair's level.
+# - avg1e-4-gamma0.98-ddpglike-fine0.5: the error now a second time over 0.5 m (the env's fine_scale) over that pair:
+#   ten times the resolution near the path, where the pair still lags. fine0.5 over the paper's hyper-parameters
+#   (1.51 against mpqdpg-n2's 1.91 on seed 0) stopped seed 1 from learning; the pair learns more steadily. Not kept:
+#   seed 0 held one constant policy from episode 30 (-728 966.7 at every evaluation of 40-60; the pair -588.7 at 40,
+#   -246.1 at 50), stopped at 62.
+# - avg5e-5-gamma0.98-ddpglike-utd2: two gradient steps per env step over that pair, the actors' average at half the
+#   rate (the same ~10-episode time constant): 150 episodes with the updates of 300. Without target networks two
+#   steps held thrust0.08-utd2 off the path; the pair bootstraps from target networks.
 # Beside the from-scratch runs, warm starts (the issue's allowance, never the headline):
 # - avg1e-4-residual0.25: the env's residual on LOS-PID (ours): the vehicle gets LOS-PID's action plus a quarter of the
 #   policy's (a zero action is LOS-PID to the bit). 1.02, 1.56: the first updates, through critics that have not
@@ -188,6 +196,12 @@ variants:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-thrust0.08:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, noise_std: [0.08, 0.32]}}
+  mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-fine0.5:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005}, env_kwargs: {fine_scale: 0.5}}
+  mpqdpg-n2-avg5e-5-gamma0.98-ddpglike-utd2:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.00005, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, gradient_steps: 2}}
+  mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005}, env_kwargs: {precision_scale: 0.5}}
   mpqdpg-n2-avg1e-4-residual0.25:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001}, env_kwargs: {residual: los-pid, residual_scale: 0.25}}
   mpqdpg-n2-avg1e-4-residual0.25-warmup:

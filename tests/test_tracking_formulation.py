@@ -90,6 +90,26 @@ def test_log_reward_and_the_paper_units_in_info(cost_scale):
         assert r_log == pytest.approx(-math.log(1.0 + cost_scale * (info["tracking_cost"] + info["effort_cost"])), rel=1e-12)
 
 
+@pytest.mark.parametrize("precision_scale", [0.2, 0.5])
+def test_the_precision_term_is_bounded_steep_at_the_path_and_leaves_the_paper_units_alone(precision_scale):
+    log = RemusTrackingEnv("RT1", reward="log")
+    precise = RemusTrackingEnv("RT1", reward="log", precision_scale=precision_scale)
+    log.reset(seed=3)
+    precise.reset(seed=3)
+    for action in _actions(100, seed=4):
+        _, r_log, *_, info_log = log.step(action)
+        _, r_precise, *_, info = precise.step(action)
+        for key in ("paper_reward", "tracking_cost", "effort_cost"):
+            assert info[key] == info_log[key]
+        distance = float(np.linalg.norm(info["tracking_error"]))
+        term = r_log - r_precise
+        assert 0.0 <= term <= 1.0
+        assert term == pytest.approx(1.0 - math.exp(-distance / precision_scale), rel=1e-9, abs=1e-12)
+    # at the path eq. (15)'s e'e is flat; the term's slope is 1 / precision_scale per metre
+    near = [1.0 - math.exp(-d / precision_scale) for d in (0.0, 0.01)]
+    assert (near[1] - near[0]) / 0.01 == pytest.approx(1.0 / precision_scale, rel=0.03)
+
+
 def test_episode_totals_stay_in_paper_units_whatever_the_training_reward():
     class Replay:  # the same actions, whatever it is shown
         def __init__(self):
@@ -174,6 +194,10 @@ def test_rt2_reference_velocity_feeds_forward():
         ({"position_scale": 0.0}, "position_scale"),
         ({"cost_scale": -1.0}, "cost_scale"),
         ({"cost_scale": math.inf}, "cost_scale"),
+        ({"reward": "log", "precision_scale": 0.0}, "precision_scale"),
+        ({"reward": "log", "precision_scale": math.nan}, "precision_scale"),
+        ({"reward": "log", "precision_scale": True}, "precision_scale"),
+        ({"precision_scale": 0.5}, "precision_scale"),  # a term of reward='log' only
         ({"observation": "tracking", "fine_scale": 0.0}, "fine_scale"),
         ({"observation": "tracking", "integral_time": -2.0}, "integral_time"),
         ({"integral_time": 10.0}, "integral_time"),  # a channel of the tracking observation only
