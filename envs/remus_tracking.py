@@ -384,7 +384,9 @@ class RemusTrackingEnv(gym.Env):
             isinstance(precision_scale, (int, float)) and not isinstance(precision_scale, bool)
             and math.isfinite(precision_scale) and precision_scale > 0
         ):  # fmt: skip
-            raise ValueError(f"precision_scale must be None (off) or a positive finite number of metres, got {precision_scale!r}")
+            raise ValueError(
+                f"precision_scale must be None (off) or a positive finite number of metres, got {precision_scale!r}"
+            )
         if precision_scale is not None and self.reward_mode != "log":
             raise ValueError(f"precision_scale is a term of reward='log', got reward={self.reward_mode!r}")
         self.precision_scale = None if precision_scale is None else float(precision_scale)
