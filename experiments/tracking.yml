@@ -113,7 +113,18 @@
 #   -246.1 at 50), stopped at 62.
 # - avg5e-5-gamma0.98-ddpglike-utd2: two gradient steps per env step over that pair, the actors' average at half the
 #   rate (the same ~10-episode time constant): 150 episodes with the updates of 300. Without target networks two
-#   steps held thrust0.08-utd2 off the path; the pair bootstraps from target networks.
+#   steps held thrust0.08-utd2 off the path; the pair bootstraps from target networks. Not kept: 1.09, 1.04 (the pair
+#   1.14, 1.07), learning earlier (-463.7 at episode 20 on seed 0) at 1.8x the wall time an episode.
+# - avg1e-4-gamma0.98-ddpglike-precision0.5: the env's precision_scale=0.5 (ours) over that pair, the training reward's
+#   bounded precision term -(1 - exp(-|e| / 0.5 m)). The pair's best policies sit off the path by a steady offset
+#   after 20 s (seed 0 0.12-0.25 m across the track, seed 1 up to 0.21 m ahead): 0.01-0.06 a step in eq. (15)'s e'e,
+#   whose slope at the path is nil; the term charges 0.21-0.39 a step for it.
+# - avg1e-4-gamma0.98-ddpglike-precision0.5-ig: the same with the actors' outputs bounded by inverting gradients
+#   (MPQDPG(action_bounding="inverting-gradients"), ours) instead of tanh, on the seed whose tanh actors saturated.
+# precision0.5 on RT1: 0.91 (seed 0, -170.1) and 0.98 (seed 2, -182.8), the goal on both; seed 1 held one constant
+#   policy from episode 30 (-581 692.2 at 40-100, both tanh actors saturated), stopped at 100. RT2 seed 0 1.23 (the pair
+#   1.39). precision0.5-ig: 1.20 (seed 0), 1.10 (seed 1, tracking from 60): learns where tanh saturated, loses the
+#   precision where it did not; not kept.
 # Beside the from-scratch runs, warm starts (the issue's allowance, never the headline):
 # - avg1e-4-residual0.25: the env's residual on LOS-PID (ours): the vehicle gets LOS-PID's action plus a quarter of the
 #   policy's (a zero action is LOS-PID to the bit). 1.02, 1.56: the first updates, through critics that have not
@@ -201,7 +212,9 @@ variants:
   mpqdpg-n2-avg5e-5-gamma0.98-ddpglike-utd2:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.00005, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, gradient_steps: 2}}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5:
-    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005}, env_kwargs: {precision_scale: 0.5}}
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005}, env_kwargs: {precision_scale: 0.5}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
+  mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-ig:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, action_bounding: inverting-gradients}, env_kwargs: {precision_scale: 0.5}, seeds: [0, 1]}
   mpqdpg-n2-avg1e-4-residual0.25:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001}, env_kwargs: {residual: los-pid, residual_scale: 0.25}}
   mpqdpg-n2-avg1e-4-residual0.25-warmup:
