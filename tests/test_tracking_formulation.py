@@ -19,6 +19,16 @@ def _actions(n, seed=0):
     return np.column_stack([rng.uniform(-20.0, 60.0, n), rng.uniform(-0.24, 0.24, n)])
 
 
+def _side_by_side(a, b, reset_seed, actions):
+    """Reset both envs with ``reset_seed`` and send each the same actions: ``(reward_a, info_a, reward_b, info_b)``."""
+    a.reset(seed=reset_seed)
+    b.reset(seed=reset_seed)
+    for action in actions:
+        _, reward_a, *_, info_a = a.step(action)
+        _, reward_b, *_, info_b = b.step(action)
+        yield reward_a, info_a, reward_b, info_b
+
+
 def test_checkers_pass_and_the_box_holds_19_values():
     env = RemusTrackingEnv("RT2", **TRACKING)
     gym_check_env(env, skip_render_check=True)
@@ -77,11 +87,7 @@ def test_tracking_observation_by_hand():
 def test_log_reward_and_the_paper_units_in_info(cost_scale):
     paper = RemusTrackingEnv("RT2")
     log = RemusTrackingEnv("RT2", reward="log", cost_scale=cost_scale)
-    paper.reset(seed=4)
-    log.reset(seed=4)
-    for action in _actions(100, seed=1):
-        _, r_paper, *_, info_paper = paper.step(action)
-        _, r_log, *_, info = log.step(action)
+    for r_paper, info_paper, r_log, info in _side_by_side(paper, log, 4, _actions(100, seed=1)):
         assert info["paper_reward"] == r_paper == info_paper["paper_reward"]
         e, tau = info["tracking_error"], info["tau"]
         assert info["tracking_cost"] == pytest.approx(float(e @ e), rel=1e-12)
@@ -94,11 +100,7 @@ def test_log_reward_and_the_paper_units_in_info(cost_scale):
 def test_the_precision_term_is_bounded_steep_at_the_path_and_leaves_the_paper_units_alone(precision_scale):
     log = RemusTrackingEnv("RT1", reward="log")
     precise = RemusTrackingEnv("RT1", reward="log", precision_scale=precision_scale)
-    log.reset(seed=3)
-    precise.reset(seed=3)
-    for action in _actions(100, seed=4):
-        _, r_log, *_, info_log = log.step(action)
-        _, r_precise, *_, info = precise.step(action)
+    for r_log, info_log, r_precise, info in _side_by_side(log, precise, 3, _actions(100, seed=4)):
         for key in ("paper_reward", "tracking_cost", "effort_cost"):
             assert info[key] == info_log[key]
         distance = float(np.linalg.norm(info["tracking_error"]))
