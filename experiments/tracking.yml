@@ -215,6 +215,8 @@ variants:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005}, env_kwargs: {precision_scale: 0.5}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-ig:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, action_bounding: inverting-gradients}, env_kwargs: {precision_scale: 0.5}, seeds: [0, 1]}
+  mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5}, seeds: [0, 1]}
   mpqdpg-n2-avg1e-4-residual0.25:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001}, env_kwargs: {residual: los-pid, residual_scale: 0.25}}
   mpqdpg-n2-avg1e-4-residual0.25-warmup:

@@ -96,3 +96,32 @@ def test_policy_only_save_is_smaller_replays_the_same_and_leaves_the_model_as_it
     obs = np.random.default_rng(0).uniform(-5, 5, size=(16, model.observation_space.shape[0])).astype(np.float32)
     loaded = MPQDPG.load(tmp_path / "policy.zip", device="cpu")
     np.testing.assert_array_equal(loaded.predict(obs, deterministic=True)[0], model.predict(obs, deterministic=True)[0])
+
+
+def test_an_agent_saved_without_its_target_networks_acts_the_same_and_the_model_keeps_them(tmp_path):
+    import torch as th
+
+    from sb3_mpqdpg import MPQDPG
+    from sb3_mpqdpg.common.saving import save_policy_only
+
+    model = MPQDPG("MlpPolicy", "RemusTracking-RT1-v0", policy_kwargs={"net_arch": [32, 32]}, learning_starts=20,
+                   target_tau=0.1, actor_averaging=0.1, seed=0)  # fmt: skip
+    model.learn(40)
+    targets = {k: v.clone() for k, v in model.policy.state_dict().items() if "_target." in k}
+    assert targets
+    save_policy_only(model, tmp_path / "with.zip")
+    save_policy_only(model, tmp_path / "acting.zip", targets=False)
+    assert (tmp_path / "acting.zip").stat().st_size < 0.75 * (tmp_path / "with.zip").stat().st_size
+    # the model keeps its targets and its configuration, and trains on with them
+    assert model.target_tau == 0.1 and model.policy_kwargs["target_tau"] == 0.1 and model.policy.target_tau == 0.1
+    state = model.policy.state_dict()
+    assert all(th.equal(state[k], v) for k, v in targets.items())
+    loaded = MPQDPG.load(tmp_path / "acting.zip", device="cpu")
+    assert loaded.target_tau is None and loaded.policy.actor_target is None
+    assert not any("_target." in k for k in loaded.policy.state_dict())
+    obs = np.random.default_rng(0).uniform(-5, 5, size=(16, model.observation_space.shape[0])).astype(np.float32)
+    for deterministic in (True, False):  # the weight average and the live actors' mean (no noise in predict)
+        np.testing.assert_array_equal(loaded.predict(obs, deterministic=deterministic)[0],
+                                      model.predict(obs, deterministic=deterministic)[0])  # fmt: skip
+    model.learn(10, reset_num_timesteps=False)  # the targets still follow
+    assert not all(th.equal(model.policy.state_dict()[k], v) for k, v in targets.items())

@@ -477,19 +477,25 @@ def test_inverted_gradients_follow_hausknecht_and_stone():
         th.testing.assert_close(q.detach(), th.full((3,), sign))
 
 
-@pytest.mark.parametrize("bounding", ["tanh", "inverting-gradients"])
-def test_an_actor_at_its_bound_comes_back_only_with_inverted_gradients(bounding):
-    model = make(n=1, m=2, seed=0, action_bounding=bounding, actor_learning_rate=1e-2)
+@pytest.mark.parametrize(("bounding", "penalty"), [("tanh", None), ("inverting-gradients", None), ("tanh", 1e-3)])
+def test_an_actor_at_its_bound_comes_back_only_with_inverted_gradients_or_a_preactivation_penalty(bounding, penalty):
+    model = make(n=1, m=2, seed=0, action_bounding=bounding, actor_learning_rate=1e-2, preactivation_penalty=penalty)
     model.learn(64)  # fill the buffer past learning_starts
     with th.no_grad():
         model.actor.members[0].layers[-1].bias.fill_(-50.0)  # every action component far past -1
     obs = th.as_tensor(model.replay_buffer.observations[:64, 0])
     before = model.actor.members[0](obs).detach()
+    preactivation_before = model.actor.members[0].preactivation(obs).detach()
     model.train(gradient_steps=20, batch_size=32)
     after = model.actor.members[0](obs).detach()
-    if bounding == "tanh":
+    if bounding == "tanh" and penalty is None:
         th.testing.assert_close(after, before)  # tanh'(-50) == 0: it never moves again
         assert model.logger.name_to_value["train/actor_saturation"] == 1.0
+        assert "train/actor_preactivation_sq" not in model.logger.name_to_value
+    elif bounding == "tanh":  # the penalty's gradient 2 lambda x does not vanish: the pre-activation shrinks
+        preactivation = model.actor.members[0].preactivation(obs).detach()
+        assert (preactivation - preactivation_before).min() > 0.1  # towards 0 on every component
+        assert 0 < model.logger.name_to_value["train/actor_preactivation_sq"] < 50.0**2
     else:
         assert (after - before).min() > 0.1  # pushed back towards the bounds on every component
     # acting stays within the physical bounds either way
@@ -498,11 +504,11 @@ def test_an_actor_at_its_bound_comes_back_only_with_inverted_gradients(bounding)
 
 
 def test_action_bounding_survives_save_and_load(tmp_path):
-    model = make(env="Pendulum-v1", n=2, m=2, seed=0, action_bounding="inverting-gradients")
+    model = make(env="Pendulum-v1", n=2, m=2, seed=0, action_bounding="inverting-gradients", preactivation_penalty=1e-3)
     model.learn(100)
     model.save(tmp_path / "model")
     loaded = MPQDPG.load(tmp_path / "model", device="cpu")
-    assert loaded.action_bounding == "inverting-gradients"
+    assert loaded.action_bounding == "inverting-gradients" and loaded.preactivation_penalty == 1e-3
     assert all(member.action_bounding == "inverting-gradients" for member in loaded.actor.members)
     obs = np.random.default_rng(0).uniform(-1, 1, (5, 3)).astype(np.float32)
     np.testing.assert_array_equal(loaded.predict(obs, deterministic=True)[0], model.predict(obs, deterministic=True)[0])
@@ -512,6 +518,10 @@ def test_action_bounding_survives_save_and_load(tmp_path):
     "kwargs, name",
     [
         ({"action_bounding": "clip"}, "action_bounding"),
+        ({"preactivation_penalty": 0.0}, "preactivation_penalty"),
+        ({"preactivation_penalty": -1e-3}, "preactivation_penalty"),
+        ({"preactivation_penalty": float("inf")}, "preactivation_penalty"),
+        ({"preactivation_penalty": True}, "preactivation_penalty"),
         ({"n_actors": 0}, "n_actors"),
         ({"n_critics": 1}, "n_critics"),
         ({"critic_selection": "worst"}, "critic_selection"),

@@ -4,8 +4,8 @@
 
 Among the runs of ``variant`` on ``trajectory`` (every seed), the one whose deterministic evaluation
 scored best (``best_eval.npz``) gives its model as it was at that evaluation (``best_model.zip``).
-It is written, with the optimizer moments dropped and a one-transition replay buffer (an agent to
-replay and evaluate; ``MPQDPG.load`` still works), to::
+It is written, with the optimizer moments and MPQ-DPG's optional target networks dropped and a
+one-transition replay buffer (an agent to replay and evaluate; ``MPQDPG.load`` still works), to::
 
     trained_agents/<algo>/<env_id>_1/<env_id>.zip          # MPQDPG.load / the zoo's enjoy / evaluate
     trained_agents/<algo>/<env_id>_1/<env_id>/config.yml   # what the zoo's enjoy reads
@@ -97,7 +97,7 @@ def export_agent(spec: Spec, out: str | Path, variant: str, trajectory: str, to:
     folder = agent_folder(to, cfg.algo, cfg.env_id, exp_id)
     (folder / cfg.env_id).mkdir(parents=True, exist_ok=True)
     path = folder / f"{cfg.env_id}.zip"
-    save_policy_only(model, path)
+    save_policy_only(model, path, targets=False)  # acting needs neither Adam's moments nor target networks
     (folder / cfg.env_id / "config.yml").write_text(yaml.safe_dump({"normalize": False}))
     save_env_kwargs(path, run_env_kwargs(cfg))
     state_file = cfg.folder(out) / "checkpoint" / "state.json"

@@ -25,6 +25,7 @@ from sb3_mpqdpg.mpqdpg.policies import (
     check_action_bounding,
     check_actor_averaging,
     check_ensemble_sizes,
+    check_preactivation_penalty,
     check_target_tau,
 )
 
@@ -102,6 +103,11 @@ class MPQDPG(OffPolicyAlgorithm):
         step; the EABE bootstrap and the MPQ target (eq. 20, 27-29) then use the target actors' next actions
         and the target critics' values (as DDPG's targets, Lillicrap et al. 2016; SB3's DDPG and TD3 call it
         ``tau``, 0.005). The critics' own Q_j(s_l, a_l) and the actor update stay the live networks'
+    :param preactivation_penalty: *ours*, off (None) by default: a weight lambda > 0 that adds
+        ``lambda * mean(x^2)`` to the trained actor's loss (eq. 25), where x is its output layer's value
+        before the bound (tanh's argument). A lever against saturated actors: where tanh saturates, the
+        critic's gradient through it vanishes (tanh'(x) ~ 4 exp(-2|x|)) while this term's, ``2 lambda x``,
+        grows with |x| and pulls the actor back inside; near the bounds' middle it is small
     :param buffer_size: size of the replay buffer (10 000)
     :param learning_starts: steps of uniformly random actions before learning starts
         (*ours*: 64, the smallest number that fills one minibatch; the paper is silent)
@@ -147,6 +153,7 @@ class MPQDPG(OffPolicyAlgorithm):
         action_bounding: str = "tanh",
         actor_averaging: float | None = None,
         target_tau: float | None = None,
+        preactivation_penalty: float | None = None,
         buffer_size: int = 10_000,
         learning_starts: int = 64,
         batch_size: int = 64,
@@ -171,6 +178,7 @@ class MPQDPG(OffPolicyAlgorithm):
         check_action_bounding(action_bounding)
         check_actor_averaging(actor_averaging)
         check_target_tau(target_tau)
+        check_preactivation_penalty(preactivation_penalty)
         for name, value in (("batch_size", batch_size), ("buffer_size", buffer_size)):
             if not (isinstance(value, (int, np.integer)) and not isinstance(value, bool) and value >= 1):
                 raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
@@ -214,6 +222,7 @@ class MPQDPG(OffPolicyAlgorithm):
         self.action_bounding = action_bounding
         self.actor_averaging = actor_averaging
         self.target_tau = target_tau
+        self.preactivation_penalty = preactivation_penalty
         self.flush_denormals = flush_denormals
         if _init_setup_model:
             self._setup_model()
@@ -288,6 +297,7 @@ class MPQDPG(OffPolicyAlgorithm):
         self.logger.record("train/actor_learning_rate", actor_lr)
 
         critic_losses, actor_losses, q_means, eabes, saturated, member_saturated = [], [], [], [], [], []
+        penalties: list[float] = []
         for _ in range(gradient_steps):
             self._n_updates += 1
             replay_data = self.replay_buffer.sample(batch_size, env=self._vec_normalize_env)  # type: ignore[union-attr]
@@ -305,8 +315,13 @@ class MPQDPG(OffPolicyAlgorithm):
             a = int(np.random.randint(self.n_actors))
             actor = self.actor.members[a]
             obs = mpq.features
-            policy_actions = actor(obs)
+            preactivation = actor.preactivation(obs)
+            policy_actions = actor.bound(preactivation)
             actor_loss = -self.critic.members[c](obs, policy_actions).mean()
+            if self.preactivation_penalty is not None:  # ours; the paper's loss without it
+                penalty = preactivation.pow(2).mean()
+                actor_loss = actor_loss + self.preactivation_penalty * penalty
+                penalties.append(penalty.item())
             params = list(actor.parameters())
             if all(param.requires_grad for param in params):  # an actor held with requires_grad_(False) stays
                 grads = th.autograd.grad(actor_loss, params)  # the critic's weight gradients are not needed
@@ -335,6 +350,8 @@ class MPQDPG(OffPolicyAlgorithm):
         self.logger.record("train/actor_loss", np.mean(actor_losses))
         self.logger.record("train/q_mean", np.mean(q_means))
         self.logger.record("train/actor_saturation", np.mean(saturated))
+        if penalties:  # the mean square pre-activation the penalty weighs
+            self.logger.record("train/actor_preactivation_sq", np.mean(penalties))
         for i, value in enumerate(np.mean(member_saturated, axis=0)):
             self.logger.record(f"train/actor_{i}_saturation", float(value))
         self.logger.record("train/eabe_max", float(eabe.max()))

@@ -84,6 +84,16 @@ def check_target_tau(target_tau: Any) -> float | None:
     return check_rate("target_tau", target_tau)
 
 
+def check_preactivation_penalty(preactivation_penalty: Any) -> float | None:
+    """``preactivation_penalty`` as a float if it is None (off) or a finite weight > 0, else a ValueError naming it."""
+    if preactivation_penalty is None:
+        return None
+    if (isinstance(preactivation_penalty, bool) or not isinstance(preactivation_penalty, (int, float))
+            or not 0 < preactivation_penalty < math.inf):  # fmt: skip
+        raise ValueError(f"preactivation_penalty must be None (off) or a finite weight > 0, got {preactivation_penalty!r}")
+    return float(preactivation_penalty)
+
+
 def check_ensemble_sizes(n_actors: Any, n_critics: Any) -> tuple[int, int]:
     """``n_actors >= 1`` and ``n_critics >= 2`` (the MPQ target averages the other critics), as ints."""
     if not (isinstance(n_actors, (int, np.integer)) and n_actors >= 1):
@@ -125,12 +135,19 @@ class ActorNet(nn.Module):
         self.action_bounding = check_action_bounding(action_bounding)
         _paper_init(self.layers)
 
-    def forward(self, features: th.Tensor) -> th.Tensor:
+    def preactivation(self, features: th.Tensor) -> th.Tensor:
+        """The output layer's value before the bound (tanh's argument, or the linear output)."""
         x = features
         for layer in self.layers[:-1]:
             x = self.activation(layer(x))
-        x = self.layers[-1](x)
+        return self.layers[-1](x)
+
+    def bound(self, x: th.Tensor) -> th.Tensor:
+        """The action from a :meth:`preactivation`: tanh, or inverting gradients (unclipped)."""
         return th.tanh(x) if self.action_bounding == "tanh" else invert_gradients(x)
+
+    def forward(self, features: th.Tensor) -> th.Tensor:
+        return self.bound(self.preactivation(features))
 
 
 class CriticNet(nn.Module):
