@@ -553,6 +553,33 @@ class RemusTrackingEnv(gym.Env):
         lo, hi = self._thrust_low, self._thrust_high
         return np.concatenate([obs, _clipped([(2.0 * thrust - (hi + lo)) / (hi - lo), rudder / self._rudder_max])])
 
+    def mirror_signs(self) -> tuple[np.ndarray, np.ndarray]:
+        """The task's port-starboard symmetry as sign flips of the observation and the action (ours).
+
+        Mirroring the whole scene (vehicle and reference) across a line of the earth frame maps the
+        vehicle's ``(v, r, rudder)`` to ``(-v, -r, -rudder)`` and leaves ``(u, thrust)``; eq. (1)-(2) are odd in
+        ``(v, r, rudder)`` for sway and yaw and even for surge (Appendix A), so the mirrored trajectory is the
+        vehicle's too, eq. (15) charges it the same and every tracking-observation value either keeps its sign
+        (body-frame x components, ``u``, ``cos``) or changes it (body-frame y components, ``v``, ``r``, ``sin``).
+        ``obs * obs_signs`` and ``action * action_signs`` (actions in [-1, 1]) are then the observation and the
+        action of the mirrored scene, and the transition they make is one of this env's with the same reward:
+        an off-policy learner may train on both (:class:`sb3_mpqdpg.common.symmetry.MirroredReplayBuffer`).
+
+        Only for ``observation="tracking"`` (the paper's observation gives absolute positions over one
+        trajectory's box, which the mirror does not keep) and without a current (its direction is not in the
+        observation); a ``ValueError`` otherwise.
+        """
+        if self.observation != "tracking":
+            raise ValueError(f"mirror_signs needs observation='tracking', got observation={self.observation!r}")
+        if self.current is not None:
+            raise ValueError("mirror_signs needs still water: a current's direction is not in the observation")
+        xy = [1.0, -1.0]  # a body-frame vector: x kept, y mirrored
+        signs = xy * (1 + len(self.lookahead))
+        signs += xy * ((self.fine_scale is not None) + (self.integral_time is not None))
+        signs += [*xy, 1.0, -1.0, -1.0, 1.0, -1.0]  # reference velocity; u, v, r; cos, sin of psi - chi_d
+        signs += [1.0, -1.0] * (self.residual is not None)  # the controller's thrust and rudder
+        return np.array(signs, dtype=np.float32), np.array([1.0, -1.0], dtype=np.float32)
+
     def _tracking_observation(self, k: int) -> np.ndarray:
         x, y, psi, u, v, r = self._measured
         c, s = math.cos(psi), math.sin(psi)

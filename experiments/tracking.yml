@@ -121,6 +121,13 @@
 #   whose slope at the path is nil; the term charges 0.21-0.39 a step for it.
 # - avg1e-4-gamma0.98-ddpglike-precision0.5-ig: the same with the actors' outputs bounded by inverting gradients
 #   (MPQDPG(action_bounding="inverting-gradients"), ours) instead of tanh, on the seed whose tanh actors saturated.
+# - avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3: the same with MPQDPG(preactivation_penalty=1e-3) (ours), a pull on
+#   the actors' pre-tanh outputs that keeps the tanh output, on the seed whose tanh actors saturated (seed 1, pre-tanh
+#   values 21-31 on average, |dQ/da| 0.2-0.3) and on a seed that tracked (seed 0: rudder pre-tanh 2.2 on average).
+# - avg1e-4-gamma0.98-ddpglike-precision0.5-mirror: the same with every replayed transition mirrored with probability
+#   0.5 (mirror_probability, ours: the task's port-starboard symmetry, RemusTrackingEnv.mirror_signs), on RT2, where
+#   precision0.5's seed 0 tracks the sine's two turns unequally (eq. 15's cost per 10 s after the turns to port 43,
+#   to starboard 66; LOS-PID 37 and 37).
 # precision0.5 on RT1: 0.91 (seed 0, -170.1) and 0.98 (seed 2, -182.8), the goal on both; seed 1 held one constant
 #   policy from episode 30 (-581 692.2 at 40-100, both tanh actors saturated), stopped at 100. RT2 seed 0 1.23 (the pair
 #   1.39). precision0.5-ig: 1.20 (seed 0), 1.10 (seed 1, tracking from 60): learns where tanh saturated, loses the
@@ -217,6 +224,8 @@ variants:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, action_bounding: inverting-gradients}, env_kwargs: {precision_scale: 0.5}, seeds: [0, 1]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5}, seeds: [0, 1]}
+  mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-mirror:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, mirror_probability: 0.5}, env_kwargs: {precision_scale: 0.5}, trajectories: [RT2], seeds: [0, 1]}
   mpqdpg-n2-avg1e-4-residual0.25:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001}, env_kwargs: {residual: los-pid, residual_scale: 0.25}}
   mpqdpg-n2-avg1e-4-residual0.25-warmup:

@@ -157,7 +157,7 @@ def main(argv=None) -> dict[str, float]:
     env_kwargs = config_env_kwargs(args.conf, env_id)
     env = gym.make(env_id, **env_kwargs)
     overrides = {k: v for k, v in (("n_actors", args.n_actors), ("n_critics", args.n_critics)) if v is not None}
-    params = load_hyperparams(args.conf, env_id, env.action_space.shape[0], overrides)
+    params = load_hyperparams(args.conf, env_id, env.action_space.shape[0], overrides, env=env)
     checkpoints = out / "checkpoints"
     saved = sorted(checkpoints.glob("mpqdpg_*_steps.zip"), key=lambda p: int(p.stem.split("_")[-2]))
     if args.resume and saved:

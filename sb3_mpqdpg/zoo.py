@@ -17,6 +17,8 @@ every flag to rl_zoo3 unchanged:
   Ornstein-Uhlenbeck noise with SB3's default dt = 1e-2; the paper's process has dt = 1;
 - ``noise_anneal: {start: S, end: E, final_scale: F}`` (ours): the noise at full scale for S samples, then
   scaled down linearly to F at sample E (:class:`~sb3_mpqdpg.common.noise.AnnealedActionNoise`);
+- ``mirror_probability: p`` (ours): each replayed transition mirrored with probability p, for an env with
+  ``mirror_signs()`` (:class:`~sb3_mpqdpg.common.symmetry.MirroredReplayBuffer`);
 - ``env_kwargs`` in a config's env block (e.g. ``zoo_configs/mpqdpg_tracking.yml``): ``train`` passes
   them as rl_zoo3's ``--env-kwargs`` (so they are saved in the run's ``args.yml``, which ``enjoy``
   reads back) unless the command line gives ``--env-kwargs`` itself; they never reach the model.
@@ -39,6 +41,7 @@ import sb3_mpqdpg  # noqa: F401  (registers the env ids)
 from sb3_mpqdpg.algorithms import algorithm_class
 from sb3_mpqdpg.common.denormals import flush_denormals
 from sb3_mpqdpg.common.noise import annealed, noise_sigma
+from sb3_mpqdpg.common.symmetry import mirrored_replay_buffer
 from sb3_mpqdpg.mpqdpg import ornstein_uhlenbeck_noise
 
 COMMANDS = ("train", "enjoy", "optimize")
@@ -78,6 +81,9 @@ def _with_noise_dt(preprocess):
         hyperparams.pop("env_kwargs", None)  # the env's, passed as --env-kwargs by main()
         noise_dt = hyperparams.pop("noise_dt", None)
         anneal = hyperparams.pop("noise_anneal", None)
+        mirror = hyperparams.pop("mirror_probability", None)
+        if mirror is not None:  # ours: the env's mirror symmetry in the replay buffer's samples
+            hyperparams.update(mirrored_replay_buffer(env, mirror))
         if hyperparams.get("noise_std") is not None:  # a list: one per action (ours); rl_zoo3 broadcasts it
             noise_sigma(hyperparams["noise_std"], env.action_space.shape[0])
         hyperparams = preprocess(self, hyperparams, saved_hyperparams, env)
@@ -170,12 +176,13 @@ def with_config_env_kwargs(argv: list[str]) -> list[str]:
 
 
 def load_hyperparams(
-    conf_file: str | Path, env_id: str, n_actions: int, overrides: dict[str, Any] | None = None
+    conf_file: str | Path, env_id: str, n_actions: int, overrides: dict[str, Any] | None = None, env: Any = None
 ) -> dict[str, Any]:
     """The constructor keyword arguments of one env block of a zoo config, as rl_zoo3 would build them.
 
     Handles what this project's configs use: ``policy_kwargs`` (a Python string), ``noise_type`` /
-    ``noise_std`` / ``noise_dt`` / ``noise_anneal`` (to an ``ActionNoise``), and drops what belongs to the launcher
+    ``noise_std`` / ``noise_dt`` / ``noise_anneal`` (to an ``ActionNoise``), ``mirror_probability`` (to the replay
+    buffer of :func:`~sb3_mpqdpg.common.symmetry.mirrored_replay_buffer`, from ``env``'s ``mirror_signs()``), and drops what belongs to the launcher
     (``n_timesteps``, ``policy``, ``callback``). ``overrides`` are merged into the block first, as
     rl_zoo3's ``-params`` would (so ``{"noise_dt": 0.01}`` changes the noise); the block's ``env_kwargs``
     are the env's (:func:`config_env_kwargs`), not the model's. Scripts (the experiment
@@ -214,6 +221,11 @@ def load_hyperparams(
     anneal = params.pop("noise_anneal", None)
     if anneal is not None:
         params["action_noise"] = annealed(params.get("action_noise"), anneal)
+    mirror = params.pop("mirror_probability", None)
+    if mirror is not None:
+        if env is None:
+            raise ValueError(f"{conf_file}: mirror_probability needs the env (load_hyperparams(..., env=env))")
+        params.update(mirrored_replay_buffer(env, mirror))
     return params
 
 

@@ -65,6 +65,56 @@ def test_observation_is_unchanged_when_the_whole_scene_is_translated_and_rotated
     assert not np.allclose(paper.reset(options=start)[0], paper_moved.reset(options=start_moved)[0], atol=1e-3)
 
 
+@pytest.mark.parametrize(
+    ("name", "options"),
+    [
+        ("RT1", {}),
+        ("RT2", {"fine_scale": 0.5, "integral_time": 10.0}),
+        ("RT2", {"residual": "los-pid", "residual_scale": 0.5}),
+    ],
+)
+def test_the_mirrored_scene_gives_the_mirrored_observation_and_the_same_reward(name, options):
+    reference = PAPER_TASKS[name].reference
+
+    def mirrored(t):  # the whole scene mirrored across the earth frame's x axis
+        x, y = reference(t)
+        return np.array([x, -y])
+
+    kwargs = {**TRACKING, "precision_scale": 0.5, **options}
+    env, env_mirrored = RemusTrackingEnv(reference, **kwargs), RemusTrackingEnv(mirrored, **kwargs)
+    obs_signs, action_signs = env.mirror_signs()
+    assert obs_signs.shape == env.observation_space.shape and set(obs_signs) == {-1.0, 1.0}
+    (x, y, psi), (u, v, r) = [15.3, 0.4, 1.2] if name == "RT1" else [-40.5, 0.6, 1.4], [1.2, 0.1, -0.05]
+    obs, _ = env.reset(options={"eta": [x, y, psi], "phi": [u, v, r]})
+    obs_m, _ = env_mirrored.reset(options={"eta": [x, -y, -psi], "phi": [u, -v, -r]})
+    rng = np.random.default_rng(1)
+    moved = 0
+    for _ in range(300):
+        np.testing.assert_allclose(obs_m, obs * obs_signs, atol=2e-5)
+        moved += int(np.any(np.abs(obs[obs_signs < 0]) > 1e-3))
+        action = rng.uniform(-1.0, 1.0, 2).astype(np.float32)
+        obs, reward, terminated, truncated, info = env.step(action)
+        obs_m, reward_m, terminated_m, truncated_m, info_m = env_mirrored.step(action * action_signs)
+        assert reward_m == pytest.approx(reward, rel=1e-6, abs=1e-9)
+        assert info_m["paper_reward"] == pytest.approx(info["paper_reward"], rel=1e-6, abs=1e-9)
+        assert (terminated_m, truncated_m) == (terminated, truncated)
+    assert moved == 300  # the flipped values are not all zero: the test sees the mirror
+    # the same actions, not mirrored, give another trajectory
+    env.reset(options={"eta": [x, y, psi], "phi": [u, v, r]})
+    env_mirrored.reset(options={"eta": [x, -y, -psi], "phi": [u, -v, -r]})
+    for _ in range(50):
+        obs, *_ = env.step(np.array([0.5, 0.8], dtype=np.float32))
+        obs_m, *_ = env_mirrored.step(np.array([0.5, 0.8], dtype=np.float32))
+    assert not np.allclose(obs_m, obs * obs_signs, atol=1e-2)
+
+
+def test_mirror_signs_refuse_the_papers_observation_and_a_current():
+    with pytest.raises(ValueError, match="observation='tracking'"):
+        RemusTrackingEnv("RT1").mirror_signs()
+    with pytest.raises(ValueError, match="current"):
+        RemusTrackingEnv("RT1", observation="tracking", current=0.3).mirror_signs()
+
+
 def test_tracking_observation_by_hand():
     env = RemusTrackingEnv("RT1", observation="tracking", lookahead=(1, 10), position_scale=4.0)
     x, y, psi, u, v, r = 14.5, 0.3, 1.0, 1.3, -0.2, 0.1

@@ -183,7 +183,7 @@ def _train(cfg: RunConfig, folder: Path, deadline: float | None = None, rebuild:
         state.setdefault("resumed_at", []).append(state["episodes"])  # where each resume went on
     else:
         n_actions = int(np.prod(env.action_space.shape))
-        params = load_hyperparams(cfg.conf, cfg.env_id, n_actions, copy.deepcopy(cfg.hyperparams))
+        params = load_hyperparams(cfg.conf, cfg.env_id, n_actions, copy.deepcopy(cfg.hyperparams), env=env)
         model = algo("MlpPolicy", env, seed=cfg.seed, device="cpu", tensorboard_log=str(folder / "tensorboard"), **params)
         if cfg.init_from is not None:  # fine-tuning: a saved model's weights (its optimizers' moments restart)
             model.set_parameters(str(REPO_ROOT / cfg.init_from), exact_match=True, device="cpu")
