@@ -124,10 +124,16 @@
 # - avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3: the same with MPQDPG(preactivation_penalty=1e-3) (ours), a pull on
 #   the actors' pre-tanh outputs that keeps the tanh output, on the seed whose tanh actors saturated (seed 1, pre-tanh
 #   values 21-31 on average, |dQ/da| 0.2-0.3) and on a seed that tracked (seed 0: rudder pre-tanh 2.2 on average).
+#   RT1 0.96 (seed 0, -178.8), 0.96 (seed 1, -179.9, tracking from episode 30): the goal on both, seed 1 included.
 # - avg1e-4-gamma0.98-ddpglike-precision0.5-mirror: the same with every replayed transition mirrored with probability
 #   0.5 (mirror_probability, ours: the task's port-starboard symmetry, RemusTrackingEnv.mirror_signs), on RT2, where
 #   precision0.5's seed 0 tracks the sine's two turns unequally (eq. 15's cost per 10 s after the turns to port 43,
-#   to starboard 66; LOS-PID 37 and 37).
+#   to starboard 66; LOS-PID 37 and 37). RT2 1.19 (seed 0), 0.99 (seed 1, the goal; -524.5 at 140): seed 1's best
+#   policy costs 11.8, 15.1, 11.8 per 10 s after the turns (LOS-PID 37.0, 36.6, 37.0; precision0.5's seed 1 52.7,
+#   43.8, 52.9).
+# - avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror: both levers, the configuration both trajectories would share.
+#   RT2 1.15 (seed 0, -620.0 at 140), 1.03 (seed 1, -593.5 at 140), both still improving at 150; RT1 seed 1 1.10 over
+#   episodes 100-120 (stopped at 120; pre1e-3's seed 1 0.96).
 # precision0.5 on RT1: 0.91 (seed 0, -170.1) and 0.98 (seed 2, -182.8), the goal on both; seed 1 held one constant
 #   policy from episode 30 (-581 692.2 at 40-100, both tanh actors saturated), stopped at 100. RT2 seed 0 1.23 (the pair
 #   1.39). precision0.5-ig: 1.20 (seed 0), 1.10 (seed 1, tracking from 60): learns where tanh saturated, loses the
@@ -223,7 +229,9 @@ variants:
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-ig:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, action_bounding: inverting-gradients}, env_kwargs: {precision_scale: 0.5}, seeds: [0, 1]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3:
-    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5}, seeds: [0, 1]}
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5}, seeds: [0, 1, 2]}
+  mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001, mirror_probability: 0.5}, env_kwargs: {precision_scale: 0.5}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-mirror:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, mirror_probability: 0.5}, env_kwargs: {precision_scale: 0.5}, trajectories: [RT2], seeds: [0, 1]}
   mpqdpg-n2-avg1e-4-residual0.25:
