@@ -132,8 +132,8 @@
 #   policy costs 11.8, 15.1, 11.8 per 10 s after the turns (LOS-PID 37.0, 36.6, 37.0; precision0.5's seed 1 52.7,
 #   43.8, 52.9).
 # - avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror: both levers, the configuration both trajectories would share.
-#   RT2 1.15 (seed 0, -620.0 at 140), 1.03 (seed 1, -593.5 at 140), both still improving at 150; RT1 seed 1 1.10 over
-#   episodes 100-120 (stopped at 120; pre1e-3's seed 1 0.96).
+#   RT2 1.15 (seed 0, -620.0 at 140), 1.03 (seed 1, -593.5 at 140), both still improving at 150; RT1 seed 1 1.00
+#   (-186.0; pre1e-3's seed 1 0.96).
 # precision0.5 on RT1: 0.91 (seed 0, -170.1) and 0.98 (seed 2, -182.8), the goal on both; seed 1 held one constant
 #   policy from episode 30 (-581 692.2 at 40-100, both tanh actors saturated), stopped at 100. RT2 seed 0 1.23 (the pair
 #   1.39). precision0.5-ig: 1.20 (seed 0), 1.10 (seed 1, tracking from 60): learns where tanh saturated, loses the
