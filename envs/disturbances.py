@@ -46,7 +46,9 @@ def without_disturbances(env_kwargs: Mapping) -> dict:
 
 
 def _non_negative(name: str, value: float) -> float:
-    if not (isinstance(value, (int, float, np.floating, np.integer)) and math.isfinite(value) and value >= 0):
+    if isinstance(value, bool) or not (
+        isinstance(value, (int, float, np.floating, np.integer)) and math.isfinite(value) and value >= 0
+    ):
         raise ValueError(f"{name} must be a finite number >= 0, got {value!r}")
     return float(value)
 
@@ -54,7 +56,9 @@ def _non_negative(name: str, value: float) -> float:
 def _positive_or_none(name: str, value: float | None) -> float | None:
     if value is None:
         return None
-    if not (isinstance(value, (int, float, np.floating, np.integer)) and math.isfinite(value) and value > 0):
+    if isinstance(value, bool) or not (
+        isinstance(value, (int, float, np.floating, np.integer)) and math.isfinite(value) and value > 0
+    ):
         raise ValueError(f"{name} must be None (off) or a positive finite number, got {value!r}")
     return float(value)
 

@@ -266,6 +266,8 @@ def test_an_env_pickled_before_sensor_noise_existed_measures_its_true_state():
         (dict(sensor_noise=0.5), "sensor_noise must be"),
         (dict(max_rudder_rate=-1.0), "max_rudder_rate"),
         (dict(max_rudder_rate=0.0), "max_rudder_rate"),
+        (dict(max_rudder_rate=True), "max_rudder_rate"),
+        (dict(current={"speed": 0.1, "speed_std": True}), "speed_std"),
         (dict(thrust_time_constant=-0.5), "thrust_time_constant"),
         (dict(disturbance_probability=1.5), "disturbance_probability"),
         (dict(disturbance_probability=-0.1), "disturbance_probability"),

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from stable_baselines3 import TD3
 from stable_baselines3.common.buffers import ReplayBuffer
+from stable_baselines3.common.vec_env import DummyVecEnv
 
 import sb3_mpqdpg  # noqa: F401  (registers the env ids)
 from sb3_mpqdpg import MPQDPG
@@ -68,6 +69,8 @@ def test_bad_signs_and_probabilities_are_refused_by_name():
             MirroredReplayBuffer(*args, observation_signs=obs_signs, action_signs=action_signs, mirror_probability=bad)
     with pytest.raises(ValueError, match="mirror_signs"):
         mirrored_replay_buffer(gym.make("Pendulum-v1"))
+    with pytest.raises(ValueError, match="mirror_signs"):
+        mirrored_replay_buffer(DummyVecEnv([lambda: gym.make("Pendulum-v1")]))
     with pytest.raises(ValueError, match="observation='tracking'"):
         mirrored_replay_buffer(gym.make("RemusTracking-RT1-v0"))
     with pytest.raises(ValueError, match="mirror_probability needs the env"):

@@ -93,6 +93,8 @@ def mirrored_replay_buffer(env: Any, mirror_probability: float = 0.5) -> dict[st
     env, wrapped or not, or a VecEnv of them), from its ``mirror_signs()``."""
     mirror_probability = check_mirror_probability(mirror_probability)
     if isinstance(env, VecEnv):
+        if not env.has_attr("mirror_signs"):
+            raise ValueError(f"mirror_probability needs an env with mirror_signs(), got a {type(env).__name__} without")
         observation_signs, action_signs = env.env_method("mirror_signs", indices=0)[0]
     else:
         mirror = getattr(env.unwrapped, "mirror_signs", None)
