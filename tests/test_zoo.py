@@ -14,6 +14,7 @@ from tensorboard.backend.event_processing.event_accumulator import EventAccumula
 import sb3_mpqdpg  # noqa: F401
 from sb3_mpqdpg import MPQDPG
 from sb3_mpqdpg.callbacks import TrackingEvalCallback, TrackingMetricsCallback, episode_metrics
+from sb3_mpqdpg.common.symmetry import MirroredReplayBuffer
 from sb3_mpqdpg.zoo import main
 
 CONFIGS = Path(__file__).resolve().parents[1] / "zoo_configs"
@@ -157,14 +158,34 @@ def test_callbacks_with_plain_sb3_ddpg(tmp_path):
 # ---------------------------------------------------------------- the tracking formulation's config
 
 
-def test_tracking_config_is_the_paper_config_on_the_tracking_env():
-    tracking, paper = block("mpqdpg_tracking.yml"), block("mpqdpg.yml")
+#: experiments/tracking.yml's chosen variants, which zoo_configs/mpqdpg_tracking.yml holds for RT1 and RT2
+CHOSEN = {
+    "RemusTracking-RT1-v0": "mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3",
+    "RemusTracking-RT2-v0": "mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror",
+}
+
+
+@pytest.mark.parametrize("env_id", sorted(CHOSEN))
+def test_tracking_config_is_the_chosen_screening_run(env_id):
+    """One source of truth: the zoo config trains what the screening study's chosen variant ran."""
+    from sb3_mpqdpg.experiments.spec import load_spec
+
+    spec = load_spec(CONFIGS.parent / "experiments" / "tracking.yml")
+    (run,) = [r for r in spec.runs() if r.variant == CHOSEN[env_id] and r.env_id == env_id and r.seed == 0]
+    assert Path(run.conf).name == "mpqdpg.yml"
+    expected = {**block("mpqdpg.yml", env_id), **run.hyperparams}
+    expected.update(env_kwargs=run.env_kwargs, n_timesteps=run.episodes * 1000)
+    assert block("mpqdpg_tracking.yml", env_id) == expected
+
+
+def test_the_general_tracking_config_is_the_paper_config_on_the_tracking_env():
+    tracking, paper = block("mpqdpg_tracking.yml", "RemusTracking-v0"), block("mpqdpg.yml", "RemusTracking-v0")
     assert tracking.pop("env_kwargs") == {"observation": "tracking", "reward": "log"}
     assert tracking.pop("n_timesteps") == 150_000  # the goal's 150 episodes
-    assert tracking.pop("actor_averaging") == 1e-4  # ours: experiments/tracking.yml's chosen lever
+    assert tracking.pop("actor_averaging") == 1e-4  # ours: experiments/tracking.yml's avg1e-4, the generalist's
     paper.pop("n_timesteps")
     assert tracking == paper
-    assert block("mpqdpg_tracking.yml", "RemusTracking-RT2-v0") == block("mpqdpg_tracking.yml")
+    assert block("mpqdpg_tracking.yml", "RemusTracking-Random-v0") == block("mpqdpg_tracking.yml", "RemusTracking-v0")
 
 
 def test_zoo_train_and_enjoy_use_the_configs_env_kwargs(tmp_path):
@@ -172,7 +193,8 @@ def test_zoo_train_and_enjoy_use_the_configs_env_kwargs(tmp_path):
 
     conf = str(CONFIGS / "mpqdpg_tracking.yml")
     flags = ["--algo", "mpqdpg", "--env", "RemusTracking-RT2-v0", "--conf-file", conf]
-    assert with_config_env_kwargs(flags)[-3:] == ["--env-kwargs", "observation:'tracking'", "reward:'log'"]
+    options = ["observation:'tracking'", "reward:'log'", "precision_scale:0.5"]
+    assert with_config_env_kwargs(flags)[-4:] == ["--env-kwargs", *options]
     mine = [*flags, "--env-kwargs", "reward:'paper'"]
     assert with_config_env_kwargs(mine) == mine  # the command line's own --env-kwargs win
     main(["train", *flags, "-n", "1100", "--log-folder", str(tmp_path / "logs"), "--seed", "0", "--eval-freq", "-1",
@@ -183,7 +205,8 @@ def test_zoo_train_and_enjoy_use_the_configs_env_kwargs(tmp_path):
     saved = yaml.load(
         (run / "RemusTracking-RT2-v0" / "args.yml").read_text(), Loader=yaml.UnsafeLoader
     )  # as rl_zoo3 writes it
-    assert saved["env_kwargs"] == {"observation": "tracking", "reward": "log"}
+    assert saved["env_kwargs"] == {"observation": "tracking", "reward": "log", "precision_scale": 0.5}
+    assert isinstance(model.replay_buffer, MirroredReplayBuffer)  # RT2's mirror_probability
     # enjoy builds the env from args.yml: a 10-value observation would not fit the policy
     main(["enjoy", "--algo", "mpqdpg", "--env", "RemusTracking-RT2-v0", "-f", str(tmp_path / "logs"), "--exp-id", "1",
           "-n", "20", "--no-render", "--deterministic", "--num-threads", "1"])  # fmt: skip
