@@ -14,6 +14,9 @@ from sb3_mpqdpg.evaluate import saved_env_kwargs
 from sb3_mpqdpg.rollout import run_episodes
 
 PAPER_CONF = str(Path(__file__).resolve().parents[1] / "zoo_configs" / "mpqdpg.yml")
+#: the env options of the demo's default config, zoo_configs/mpqdpg_tracking.yml
+TRACKING_CONF = Path(__file__).resolve().parents[1] / "zoo_configs" / "mpqdpg_tracking.yml"
+TRACKING = yaml.safe_load(TRACKING_CONF.read_text())["RemusTracking-RT1-v0"]["env_kwargs"]
 
 
 def test_demo_trains_evaluates_and_resumes(tmp_path):
@@ -43,7 +46,8 @@ def test_demo_trains_evaluates_and_resumes(tmp_path):
     assert at_300[0].num_timesteps == 300 and at_300[0]._n_updates == 300 - at_300[0].learning_starts  # and its update
     # the default is the tracking formulation's config, and the model's env options are saved beside it
     assert model.observation_space.shape == (19,)
-    assert saved_env_kwargs(tmp_path / "mpqdpg_RT1.zip") == {"observation": "tracking", "reward": "log"}
+    assert saved_env_kwargs(tmp_path / "mpqdpg_RT1.zip") == TRACKING
+    assert TRACKING["observation"] == "tracking" and TRACKING["reward"] == "log"
 
 
 def test_demo_with_the_paper_config_trains_on_the_paper_formulation(tmp_path):
@@ -58,10 +62,9 @@ def test_demo_keeps_the_best_policy_of_its_evaluations_and_returns_it(tmp_path):
     best = yaml.safe_load((tmp_path / "mpqdpg_RT1_best.json").read_text())
     assert best["seeds"] == [100, 101] and best["timesteps"] in (100, 200, 300) and summary["selected_at"] == best["timesteps"]
     kept = MPQDPG.load(tmp_path / "mpqdpg_RT1_best.zip")
-    assert kept.num_timesteps == best["timesteps"] and saved_env_kwargs(tmp_path / "mpqdpg_RT1_best.zip") == {
-        "observation": "tracking", "reward": "log"}  # fmt: skip
+    assert kept.num_timesteps == best["timesteps"] and saved_env_kwargs(tmp_path / "mpqdpg_RT1_best.zip") == TRACKING
     # its mean over the two starts is the one recorded, and the final model's is no better
-    env = gym.make("RemusTracking-RT1-v0", observation="tracking", reward="log")
+    env = gym.make("RemusTracking-RT1-v0", **TRACKING)
 
     def mean(model):
         return np.mean([record.total_reward for record in run_episodes(model, env, [(100, None), (101, None)])])
