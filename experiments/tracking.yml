@@ -132,8 +132,18 @@
 #   policy costs 11.8, 15.1, 11.8 per 10 s after the turns (LOS-PID 37.0, 36.6, 37.0; precision0.5's seed 1 52.7,
 #   43.8, 52.9).
 # - avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror: both levers, the configuration both trajectories would share.
-#   RT2 1.15 (seed 0, -620.0 at 140), 1.03 (seed 1, -593.5 at 140), both still improving at 150; RT1 seed 1 1.00
-#   (-186.0; pre1e-3's seed 1 0.96).
+#   RT2 1.15 (seed 0, -620.0 at 140), 1.03 (seed 1, -593.5 at 140), both still improving at 150; RT1 0.97, 1.00, 1.09
+#   (pre1e-3 alone 0.96, 0.96, 0.95): the mirror costs RT1's one-way spiral precision, so RT1's chosen configuration
+#   is pre1e-3 and RT2's this (zoo_configs/mpqdpg_tracking.yml).
+# Two levers over that on RT2, where seed 0's best policy spends 360 of its 535 of eq. (15)'s tracking cost in the first
+# 10 s (LOS-PID 470 of 649) and its evaluations still improve at episode 150:
+# - ...-pre1e-3-mirror-cost0.1: cost_scale 0.1, a log that stays near-linear up to ~10 a step, so the approach from a
+#   metres-off start weighs in training as it does in eq. (15); the precision term keeps the slope at the path.
+# - avg5e-5-...-pre1e-3-mirror-utd2: two gradient steps per env step, the actors' average at half the rate (the same
+#   ~10-episode time constant in episodes): 150 episodes with the updates of 300, at 1.8x the wall time.
+# cost0.1: seed 0 0.98 (-657.2; -454.0 at 150, past NMPC's -493.2; first 10 s 310), seed 1 1.49 (-997.1), tracking
+#   only from episode 80 (-1 990.6; the pair -1 137.0 there), seed 2 not learned by episode 50 (-171 499.1), stopped at 58.
+# utd2: seed 0 0.83 (-553.8; -440.7 at 150, past NMPC; -697.4 at 70, the pair -924.9).
 # precision0.5 on RT1: 0.91 (seed 0, -170.1) and 0.98 (seed 2, -182.8), the goal on both; seed 1 held one constant
 #   policy from episode 30 (-581 692.2 at 40-100, both tanh actors saturated), stopped at 100. RT2 seed 0 1.23 (the pair
 #   1.39). precision0.5-ig: 1.20 (seed 0), 1.10 (seed 1, tracking from 60): learns where tanh saturated, loses the
@@ -233,9 +243,9 @@ variants:
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001, mirror_probability: 0.5}, env_kwargs: {precision_scale: 0.5}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror-cost0.1:
-    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001, mirror_probability: 0.5}, env_kwargs: {precision_scale: 0.5, cost_scale: 0.1}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001, mirror_probability: 0.5}, env_kwargs: {precision_scale: 0.5, cost_scale: 0.1}, trajectories: [RT2], seeds: [0, 1, 2]}
   mpqdpg-n2-avg5e-5-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror-utd2:
-    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.00005, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001, mirror_probability: 0.5, gradient_steps: 2}, env_kwargs: {precision_scale: 0.5}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.00005, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001, mirror_probability: 0.5, gradient_steps: 2}, env_kwargs: {precision_scale: 0.5}, trajectories: [RT2], seeds: [0, 1, 2]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-mirror:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, mirror_probability: 0.5}, env_kwargs: {precision_scale: 0.5}, trajectories: [RT2], seeds: [0, 1]}
   mpqdpg-n2-avg1e-4-residual0.25:
