@@ -143,7 +143,8 @@
 #   ~10-episode time constant in episodes): 150 episodes with the updates of 300, at 1.8x the wall time.
 # cost0.1: seed 0 0.98 (-657.2; -454.0 at 150, past NMPC's -493.2; first 10 s 310), seed 1 1.49 (-997.1), tracking
 #   only from episode 80 (-1 990.6; the pair -1 137.0 there), seed 2 not learned by episode 50 (-171 499.1), stopped at 58.
-# utd2: seed 0 0.83 (-553.8; -440.7 at 150, past NMPC; -697.4 at 70, the pair -924.9).
+# utd2: seed 0 0.83 (-553.8; -440.7 at 150, past NMPC; -697.4 at 70, the pair -924.9), seed 1 0.86 (-574.4; -506.5 at
+#   130; tracking from episode 20): the goal on both. Seed 2 not yet run.
 # precision0.5 on RT1: 0.91 (seed 0, -170.1) and 0.98 (seed 2, -182.8), the goal on both; seed 1 held one constant
 #   policy from episode 30 (-581 692.2 at 40-100, both tanh actors saturated), stopped at 100. RT2 seed 0 1.23 (the pair
 #   1.39). precision0.5-ig: 1.20 (seed 0), 1.10 (seed 1, tracking from 60): learns where tanh saturated, loses the

@@ -1,0 +1,30 @@
+spec: tracking
+variant: mpqdpg-n2-avg5e-5-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror-utd2
+algo: mpqdpg
+conf: mpqdpg.yml
+hyperparams:
+  actor_averaging: 5.0e-05
+  gamma: 0.98
+  critic_weight_decay: 0.0
+  actor_learning_rate: 0.001
+  target_tau: 0.005
+  preactivation_penalty: 0.001
+  mirror_probability: 0.5
+  gradient_steps: 2
+reward_scale: 1.0
+trajectory: RT2
+seed: 0
+episode: 150
+timesteps: 150000
+eval_reward: -440.741239385765
+eval_episodes: 20
+run_episodes_so_far: 150
+fixed_start_replay:
+  total_reward: -157.382
+  rms_error: 0.375
+  max_error: 1.567
+  tracking_cost: 140.284
+  effort_cost: 17.098
+  settled_rms_error: 0.252
+  lag: 0.021
+  offset: -0.017
