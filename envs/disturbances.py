@@ -45,10 +45,14 @@ def without_disturbances(env_kwargs: Mapping) -> dict:
     return {key: value for key, value in env_kwargs.items() if key not in DISTURBANCE_OPTIONS}
 
 
+def _is_finite_number(value) -> bool:
+    """A finite int or float, numpy's included, and not a bool (``True`` is an int to Python)."""
+    return (isinstance(value, (int, float, np.floating, np.integer)) and not isinstance(value, bool)
+            and math.isfinite(value))  # fmt: skip
+
+
 def _non_negative(name: str, value: float) -> float:
-    if isinstance(value, bool) or not (
-        isinstance(value, (int, float, np.floating, np.integer)) and math.isfinite(value) and value >= 0
-    ):
+    if not (_is_finite_number(value) and value >= 0):
         raise ValueError(f"{name} must be a finite number >= 0, got {value!r}")
     return float(value)
 
@@ -56,9 +60,7 @@ def _non_negative(name: str, value: float) -> float:
 def _positive_or_none(name: str, value: float | None) -> float | None:
     if value is None:
         return None
-    if isinstance(value, bool) or not (
-        isinstance(value, (int, float, np.floating, np.integer)) and math.isfinite(value) and value > 0
-    ):
+    if not (_is_finite_number(value) and value > 0):
         raise ValueError(f"{name} must be None (off) or a positive finite number, got {value!r}")
     return float(value)
 

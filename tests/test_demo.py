@@ -9,14 +9,13 @@ import torch as th
 import yaml
 
 from sb3_mpqdpg import MPQDPG
-from sb3_mpqdpg.demo import main
+from sb3_mpqdpg.demo import DEFAULT_CONF, main
 from sb3_mpqdpg.evaluate import saved_env_kwargs
 from sb3_mpqdpg.rollout import run_episodes
 
 PAPER_CONF = str(Path(__file__).resolve().parents[1] / "zoo_configs" / "mpqdpg.yml")
-#: the env options of the demo's default config, zoo_configs/mpqdpg_tracking.yml
-TRACKING_CONF = Path(__file__).resolve().parents[1] / "zoo_configs" / "mpqdpg_tracking.yml"
-TRACKING = yaml.safe_load(TRACKING_CONF.read_text())["RemusTracking-RT1-v0"]["env_kwargs"]
+#: the env options of the demo's default config (zoo_configs/mpqdpg_tracking.yml)
+TRACKING = yaml.safe_load(DEFAULT_CONF.read_text())["RemusTracking-RT1-v0"]["env_kwargs"]
 
 
 def test_demo_trains_evaluates_and_resumes(tmp_path):
