@@ -99,7 +99,7 @@ class OceanCurrent:
         else:
             object.__setattr__(self, "speed", _non_negative("current speed", self.speed))
         if self.direction is not None:
-            if not (isinstance(self.direction, (int, float)) and math.isfinite(self.direction)):
+            if not _is_finite_number(self.direction):
                 raise ValueError(f"current direction must be None (drawn) or a finite angle in rad, got {self.direction!r}")
             object.__setattr__(self, "direction", float(self.direction))
         if self.model not in CURRENT_MODELS:
@@ -120,8 +120,8 @@ class OceanCurrent:
             if unknown:
                 raise ValueError(f"current has unknown keys {sorted(unknown)}; use {[f.name for f in fields(cls)]}")
             return cls(**option)
-        if isinstance(option, (int, float)):
-            return cls(speed=option)
+        if isinstance(option, (int, float, np.floating, np.integer)) and not isinstance(option, bool):
+            return cls(speed=option)  # its speed check refuses a negative or non-finite one
         raise ValueError(f"current must be None, a speed in m/s, a mapping or an OceanCurrent, got {option!r}")
 
     def draw(self, rng: np.random.Generator) -> tuple[float, float, float, float]:
@@ -153,14 +153,14 @@ class OceanCurrent:
 
 def check_uncertainty(k: float) -> float:
     """``k`` of :func:`perturb_coefficients`: a number in [0, 1)."""
-    if not (isinstance(k, (int, float, np.floating)) and math.isfinite(k) and 0.0 <= k < 1.0):
+    if not (_is_finite_number(k) and 0.0 <= k < 1.0):
         raise ValueError(f"coefficient_uncertainty must be in [0, 1), got {k!r}")
     return float(k)
 
 
 def check_probability(p: float) -> float:
     """``disturbance_probability``: the share of episodes with their disturbances on, a number in [0, 1]."""
-    if not (isinstance(p, (int, float, np.floating, np.integer)) and math.isfinite(p) and 0.0 <= p <= 1.0):
+    if not (_is_finite_number(p) and 0.0 <= p <= 1.0):
         raise ValueError(f"disturbance_probability must be in [0, 1], got {p!r}")
     return float(p)
 

@@ -255,6 +255,10 @@ variants:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001}, env_kwargs: {residual: los-pid, residual_scale: 0.25}, critic_warmup: 20000, trajectories: [RT1, RT2]}
   td3: {algo: td3, conf: zoo_configs/td3.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   ddpg: {algo: ddpg, conf: zoo_configs/ddpg.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
+  td3-precision0.5:
+    {algo: td3, conf: zoo_configs/td3.yml, env_kwargs: {precision_scale: 0.5}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
+  ddpg-precision0.5:
+    {algo: ddpg, conf: zoo_configs/ddpg.yml, env_kwargs: {precision_scale: 0.5}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n4-avg1e-4:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {n_actors: 4, n_critics: 4, actor_averaging: 0.0001}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n2-random-avg1e-4:
