@@ -161,7 +161,7 @@ def test_callbacks_with_plain_sb3_ddpg(tmp_path):
 #: experiments/tracking.yml's chosen variants, which zoo_configs/mpqdpg_tracking.yml holds for RT1 and RT2
 CHOSEN = {
     "RemusTracking-RT1-v0": "mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3",
-    "RemusTracking-RT2-v0": "mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror",
+    "RemusTracking-RT2-v0": "mpqdpg-n2-avg5e-5-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror-utd2",
 }
 
 

@@ -3,12 +3,13 @@
 # the body-frame tracking observation and the -log(1 + cost) training reward, with the bounded precision term
 # (precision_scale 0.5 m); every total reported stays eq. (15)'s. The launcher passes env_kwargs as rl_zoo3's
 # --env-kwargs (saved in the run's args.yml, which enjoy and evaluate read back).
-# RT1 and RT2: experiments/tracking.yml's chosen configuration, avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3
-# (tests/test_zoo.py holds the RT1 block equal to that variant's run): the deterministic policy acts with the
+# RT1: experiments/tracking.yml's chosen configuration, avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3
+# (tests/test_zoo.py holds each block equal to its variant's run): the deterministic policy acts with the
 # actors' weight average (actor_averaging), the discount at 0.98, SB3's DDPG's stabilisers (no critic L2, the
 # actors' learning rate at 1e-3, target networks with tau 0.005) and a penalty on the actors' pre-tanh outputs
-# (docs/mpqdpg.md). RT2 replays each transition as its mirror image with probability 0.5 as well (the sine turns
-# both ways; RT1's spiral one way, where the mirror cost precision: docs/results/tracking.md).
+# (docs/mpqdpg.md). RT2: avg5e-5-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror-utd2, the same replaying each
+# transition as its mirror image with probability 0.5 (the sine turns both ways; RT1's spiral one way, where the
+# mirror cost precision) and taking two gradient steps per env step (docs/results/tracking.md).
 # RemusTracking-v0 and the random references: the earlier configuration, avg1e-4 (the paper's hyper-parameters with
 # the weight average), with which the generalist (trained_agents/mpqdpg/RemusTracking-Random-v0_1) was trained.
 RemusTracking-RT1-v0: &chosen
@@ -46,6 +47,8 @@ RemusTracking-RT1-v0: &chosen
 RemusTracking-RT2-v0:
   <<: *chosen
   mirror_probability: 0.5           # ours: the task's port-starboard mirror image (docs/mpqdpg.md)
+  gradient_steps: 2                 # two updates per env step (1.8x the wall time)
+  actor_averaging: !!float 5e-5     # half the rate at twice the updates: the same ~10-episode average
 
 RemusTracking-v0: &remus
   env_kwargs:
