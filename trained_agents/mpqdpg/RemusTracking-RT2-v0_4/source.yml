@@ -13,18 +13,18 @@ hyperparams:
   gradient_steps: 2
 reward_scale: 1.0
 trajectory: RT2
-seed: 0
-episode: 150
-timesteps: 150000
-eval_reward: -440.741239385765
+seed: 2
+episode: 140
+timesteps: 140000
+eval_reward: -401.9435804620722
 eval_episodes: 20
 run_episodes_so_far: 150
 fixed_start_replay:
-  total_reward: -157.382
-  rms_error: 0.375
-  max_error: 1.567
-  tracking_cost: 140.284
-  effort_cost: 17.098
-  settled_rms_error: 0.252
-  lag: 0.021
-  offset: -0.017
+  total_reward: -147.717
+  rms_error: 0.363
+  max_error: 1.593
+  tracking_cost: 131.849
+  effort_cost: 15.868
+  settled_rms_error: 0.21
+  lag: 0.01
+  offset: -0.035
