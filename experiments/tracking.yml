@@ -134,7 +134,7 @@
 # - avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror: both levers, the configuration both trajectories would share.
 #   RT2 1.15 (seed 0, -620.0 at 140), 1.03 (seed 1, -593.5 at 140), both still improving at 150; RT1 0.97, 1.00, 1.09
 #   (pre1e-3 alone 0.96, 0.96, 0.95): the mirror costs RT1's one-way spiral precision, so RT1's chosen configuration
-#   is pre1e-3 and RT2's this (zoo_configs/mpqdpg_tracking.yml).
+#   is pre1e-3 (zoo_configs/mpqdpg_tracking.yml).
 # Two levers over that on RT2, where seed 0's best policy spends 360 of its 535 of eq. (15)'s tracking cost in the first
 # 10 s (LOS-PID 470 of 649) and its evaluations still improve at episode 150:
 # - ...-pre1e-3-mirror-cost0.1: cost_scale 0.1, a log that stays near-linear up to ~10 a step, so the approach from a
@@ -144,7 +144,8 @@
 # cost0.1: seed 0 0.98 (-657.2; -454.0 at 150, past NMPC's -493.2; first 10 s 310), seed 1 1.49 (-997.1), tracking
 #   only from episode 80 (-1 990.6; the pair -1 137.0 there), seed 2 not learned by episode 50 (-171 499.1), stopped at 58.
 # utd2: seed 0 0.83 (-553.8; -440.7 at 150, past NMPC; -697.4 at 70, the pair -924.9), seed 1 0.86 (-574.4; -506.5 at
-#   130; tracking from episode 20): the goal on both. Seed 2 not yet run.
+#   130; tracking from episode 20), seed 2 0.70 (-471.2, past NMPC's mean: the stretch goal's median; -401.9 at 140):
+#   the goal on every seed, so RT2's chosen configuration (zoo_configs/mpqdpg_tracking.yml).
 # precision0.5 on RT1: 0.91 (seed 0, -170.1) and 0.98 (seed 2, -182.8), the goal on both; seed 1 held one constant
 #   policy from episode 30 (-581 692.2 at 40-100, both tanh actors saturated), stopped at 100. RT2 seed 0 1.23 (the pair
 #   1.39). precision0.5-ig: 1.20 (seed 0), 1.10 (seed 1, tracking from 60): learns where tanh saturated, loses the
@@ -162,6 +163,9 @@
 #   noise, buffer and batch, SB3's learning rate 1e-3 for actor and critic, target networks).
 # - mpqdpg-n4-avg1e-4: n = m = 4; mpqdpg-n2-random-avg1e-4: the critic chosen at random, not by EABE
 #   (the paper's ablation).
+# - td3-precision0.5, ddpg-precision0.5: the same two on the chosen configuration's env options (precision_scale 0.5),
+#   RT1 only. DDPG 1.00, 1.12, 1.06 (best -175.0 at 120, seed 2; each seed back to -235.9..-327.0
+#   within 20 episodes of its best); TD3 1.13, 1.49, 1.08 (best -190.4 at 70, seed 0: no evaluation past LOS-PID's mean); MPQ-DPG's chosen 0.96, 0.96, 0.95.
 # n4 on RT2 tracked on seed 2 only, from episode 120 (4.51 x LOS-PID over 100-150); seeds 0 and 1 not by 150.
 # random on RT2: seed 0 not learned by 90 (stopped); seeds 1 and 2 1.58 and 1.55, as close as EABE's 1.52, 1.34, 3.59.
 # The generalist, mpqdpg-n2-avg1e-4-general: avg1e-4 trained on RemusTracking-Random-v0 (a new reference
@@ -236,13 +240,13 @@ variants:
   mpqdpg-n2-avg5e-5-gamma0.98-ddpglike-utd2:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.00005, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, gradient_steps: 2}}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5:
-    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005}, env_kwargs: {precision_scale: 0.5}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005}, env_kwargs: {precision_scale: 0.5}, trajectories: [RT1], seeds: [0, 1, 2]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-ig:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, action_bounding: inverting-gradients}, env_kwargs: {precision_scale: 0.5}, seeds: [0, 1]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5}, seeds: [0, 1, 2]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror:
-    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001, mirror_probability: 0.5}, env_kwargs: {precision_scale: 0.5}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001, mirror_probability: 0.5}, env_kwargs: {precision_scale: 0.5}, trajectories: [RT1], seeds: [0, 1, 2]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror-cost0.1:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001, mirror_probability: 0.5}, env_kwargs: {precision_scale: 0.5, cost_scale: 0.1}, trajectories: [RT2], seeds: [0, 1, 2]}
   mpqdpg-n2-avg5e-5-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror-utd2:
@@ -256,9 +260,9 @@ variants:
   td3: {algo: td3, conf: zoo_configs/td3.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   ddpg: {algo: ddpg, conf: zoo_configs/ddpg.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   td3-precision0.5:
-    {algo: td3, conf: zoo_configs/td3.yml, env_kwargs: {precision_scale: 0.5}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
+    {algo: td3, conf: zoo_configs/td3.yml, env_kwargs: {precision_scale: 0.5}, trajectories: [RT1], seeds: [0, 1, 2]}
   ddpg-precision0.5:
-    {algo: ddpg, conf: zoo_configs/ddpg.yml, env_kwargs: {precision_scale: 0.5}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
+    {algo: ddpg, conf: zoo_configs/ddpg.yml, env_kwargs: {precision_scale: 0.5}, trajectories: [RT1], seeds: [0, 1, 2]}
   mpqdpg-n4-avg1e-4:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {n_actors: 4, n_critics: 4, actor_averaging: 0.0001}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n2-random-avg1e-4:
