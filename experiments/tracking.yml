@@ -240,13 +240,13 @@ variants:
   mpqdpg-n2-avg5e-5-gamma0.98-ddpglike-utd2:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.00005, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, gradient_steps: 2}}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5:
-    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005}, env_kwargs: {precision_scale: 0.5}, trajectories: [RT1], seeds: [0, 1, 2]}
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005}, env_kwargs: {precision_scale: 0.5}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-ig:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, action_bounding: inverting-gradients}, env_kwargs: {precision_scale: 0.5}, seeds: [0, 1]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5}, seeds: [0, 1, 2]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror:
-    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001, mirror_probability: 0.5}, env_kwargs: {precision_scale: 0.5}, trajectories: [RT1], seeds: [0, 1, 2]}
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001, mirror_probability: 0.5}, env_kwargs: {precision_scale: 0.5}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror-cost0.1:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001, mirror_probability: 0.5}, env_kwargs: {precision_scale: 0.5, cost_scale: 0.1}, trajectories: [RT2], seeds: [0, 1, 2]}
   mpqdpg-n2-avg5e-5-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror-utd2:

@@ -26,8 +26,8 @@ Every ``--select-every`` steps (10 000: ten episodes; 0: never) the deterministi
 the fixed start too, draws it beside the final policy, and returns its summary (with the final policy's total
 as ``final_total_reward``).
 
-The default budget (150 000 steps, 150 episodes) takes 15-20 minutes on one CPU core (130-190
-steps/s, measured on two machines); the paper trains for 1 500 000 steps (``--timesteps 1500000``). A run is checkpointed every
+The default budget (150 000 steps, 150 episodes) takes about 25 minutes on one CPU core with the default config
+(102 steps/s measured, nothing else running); the paper trains for 1 500 000 steps (``--timesteps 1500000``). A run is checkpointed every
 ``--checkpoint-freq`` steps and a second run with ``--resume`` continues from the last checkpoint.
 """
 
