@@ -164,7 +164,7 @@
 # - mpqdpg-n4-avg1e-4: n = m = 4; mpqdpg-n2-random-avg1e-4: the critic chosen at random, not by EABE
 #   (the paper's ablation).
 # - td3-precision0.5, ddpg-precision0.5: the same two on the chosen configuration's env options (precision_scale 0.5),
-#   RT1 only. DDPG 1.00, 1.12, 1.06 (best -175.0 at 120, seed 2; each seed back to -235.9..-327.0
+#   RT1, and RT2 seed 0 (DDPG 2.04, best -507.4; TD3 1.90, best -780.6; MPQ-DPG's utd2 0.83). RT1: DDPG 1.00, 1.12, 1.06 (best -175.0 at 120, seed 2; each seed back to -235.9..-327.0
 #   within 20 episodes of its best); TD3 1.13, 1.49, 1.08 (best -190.4 at 70, seed 0: no evaluation past LOS-PID's mean); MPQ-DPG's chosen 0.96, 0.96, 0.95.
 # n4 on RT2 tracked on seed 2 only, from episode 120 (4.51 x LOS-PID over 100-150); seeds 0 and 1 not by 150.
 # random on RT2: seed 0 not learned by 90 (stopped); seeds 1 and 2 1.58 and 1.55, as close as EABE's 1.52, 1.34, 3.59.
@@ -260,9 +260,9 @@ variants:
   td3: {algo: td3, conf: zoo_configs/td3.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   ddpg: {algo: ddpg, conf: zoo_configs/ddpg.yml, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   td3-precision0.5:
-    {algo: td3, conf: zoo_configs/td3.yml, env_kwargs: {precision_scale: 0.5}, trajectories: [RT1], seeds: [0, 1, 2]}
+    {algo: td3, conf: zoo_configs/td3.yml, env_kwargs: {precision_scale: 0.5}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   ddpg-precision0.5:
-    {algo: ddpg, conf: zoo_configs/ddpg.yml, env_kwargs: {precision_scale: 0.5}, trajectories: [RT1], seeds: [0, 1, 2]}
+    {algo: ddpg, conf: zoo_configs/ddpg.yml, env_kwargs: {precision_scale: 0.5}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n4-avg1e-4:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {n_actors: 4, n_critics: 4, actor_averaging: 0.0001}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n2-random-avg1e-4:
