@@ -45,10 +45,14 @@ def without_disturbances(env_kwargs: Mapping) -> dict:
     return {key: value for key, value in env_kwargs.items() if key not in DISTURBANCE_OPTIONS}
 
 
+def _is_number(value) -> bool:
+    """An int or float, numpy's included, and not a bool (``True`` is an int to Python)."""
+    return isinstance(value, (int, float, np.floating, np.integer)) and not isinstance(value, bool)
+
+
 def _is_finite_number(value) -> bool:
-    """A finite int or float, numpy's included, and not a bool (``True`` is an int to Python)."""
-    return (isinstance(value, (int, float, np.floating, np.integer)) and not isinstance(value, bool)
-            and math.isfinite(value))  # fmt: skip
+    """A finite :func:`_is_number`."""
+    return _is_number(value) and math.isfinite(value)
 
 
 def _non_negative(name: str, value: float) -> float:
@@ -120,7 +124,7 @@ class OceanCurrent:
             if unknown:
                 raise ValueError(f"current has unknown keys {sorted(unknown)}; use {[f.name for f in fields(cls)]}")
             return cls(**option)
-        if isinstance(option, (int, float, np.floating, np.integer)) and not isinstance(option, bool):
+        if _is_number(option):
             return cls(speed=option)  # its speed check refuses a negative or non-finite one
         raise ValueError(f"current must be None, a speed in m/s, a mapping or an OceanCurrent, got {option!r}")
 
