@@ -56,7 +56,8 @@
 #   stabiliser of critics without target networks, against evaluations that swing.
 # None of the three was kept at 150 episodes (x LOS-PID, median 100-150; avg1e-4: 1.42, 1.29): thrust0.08 1.44, 1.21;
 # cubic 1.87, 2.43; ln 1.43, 1.47. At 300 episodes (median 250-300) thrust0.08 1.04, 1.08 against avg1e-4-300's
-# 1.13 (seed 0); its best policy, -179.4 (seed 0, episode 220), is RT1's published MPQ-DPG agent.
+# 1.13 (seed 0); its best policy, -179.4 (seed 0, episode 220), is RT1's MPQ-DPG agent without the precision
+# term (trained_agents, experiment id 4).
 # - avg1e-4-thrust0.08-utd2: two gradient steps per env step (gradient_steps 2) over thrust0.08, so 150 episodes
 #   hold the updates of 300 (thrust0.08's median went from 1.44 and 1.21 at 100-150 to 1.04 and 1.08 at 250-300 on
 #   the same ten-episode buffer), with actor_averaging halved to 5e-5 (one average step per gradient step): its time
@@ -267,5 +268,9 @@ variants:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {n_actors: 4, n_critics: 4, actor_averaging: 0.0001}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n2-random-avg1e-4:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {critic_selection: random, actor_averaging: 0.0001}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
+  mpqdpg-n4-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {n_actors: 4, n_critics: 4, actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5}, seeds: [0, 1, 2]}
+  mpqdpg-n2-random-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {critic_selection: random, actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5}, seeds: [0, 1, 2]}
   mpqdpg-n2-avg1e-4-general:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001}, trajectories: [Random], seeds: [0, 1], eval_trajectories: [RT1, RT2]}

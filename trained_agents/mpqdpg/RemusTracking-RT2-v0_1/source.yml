@@ -1,18 +1,30 @@
 spec: tracking
-variant: mpqdpg-n2-avg1e-4
+variant: mpqdpg-n2-avg5e-5-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror-utd2
 algo: mpqdpg
 conf: mpqdpg.yml
 hyperparams:
-  actor_averaging: 0.0001
+  actor_averaging: 5.0e-05
+  gamma: 0.98
+  critic_weight_decay: 0.0
+  actor_learning_rate: 0.001
+  target_tau: 0.005
+  preactivation_penalty: 0.001
+  mirror_probability: 0.5
+  gradient_steps: 2
 reward_scale: 1.0
 trajectory: RT2
-seed: 1
-episode: 60
-timesteps: 60000
-eval_reward: -809.5437022978181
+seed: 2
+episode: 140
+timesteps: 140000
+eval_reward: -401.9435804620722
 eval_episodes: 20
 run_episodes_so_far: 150
 fixed_start_replay:
-  total_reward: -466.104
-  rms_error: 0.67
-  max_error: 1.562
+  total_reward: -147.717
+  rms_error: 0.363
+  max_error: 1.593
+  tracking_cost: 131.849
+  effort_cost: 15.868
+  settled_rms_error: 0.21
+  lag: 0.01
+  offset: -0.035
