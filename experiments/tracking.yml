@@ -264,6 +264,8 @@ variants:
     {algo: td3, conf: zoo_configs/td3.yml, env_kwargs: {precision_scale: 0.5}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   ddpg-precision0.5:
     {algo: ddpg, conf: zoo_configs/ddpg.yml, env_kwargs: {precision_scale: 0.5}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
+  ddpg-gamma0.98-precision0.5:
+    {algo: ddpg, conf: zoo_configs/ddpg.yml, hyperparams: {gamma: 0.98}, env_kwargs: {precision_scale: 0.5}, seeds: [0, 1, 2]}
   mpqdpg-n4-avg1e-4:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {n_actors: 4, n_critics: 4, actor_averaging: 0.0001}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n2-random-avg1e-4:
