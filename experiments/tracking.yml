@@ -165,8 +165,10 @@
 # - mpqdpg-n4-avg1e-4: n = m = 4; mpqdpg-n2-random-avg1e-4: the critic chosen at random, not by EABE
 #   (the paper's ablation).
 # - td3-precision0.5, ddpg-precision0.5: the same two on the chosen configuration's env options (precision_scale 0.5),
-#   RT1, and RT2 seed 0 (DDPG 2.04, best -507.4; TD3 1.90, best -780.6; MPQ-DPG's utd2 0.83). RT1: DDPG 1.00, 1.12, 1.06 (best -175.0 at 120, seed 2; each seed back to -235.9..-327.0
-#   within 20 episodes of its best); TD3 1.13, 1.49, 1.08 (best -190.4 at 70, seed 0: no evaluation past LOS-PID's mean); MPQ-DPG's chosen 0.96, 0.96, 0.95.
+#   RT1 and RT2. RT1: DDPG 1.00, 1.12, 1.06 (best -175.0 at 120, seed 2; each seed back to -235.9..-327.0 within 20
+#   episodes of its best); TD3 1.13, 1.49, 1.08 (best -190.4 at 70, seed 0: no evaluation past LOS-PID's mean);
+#   MPQ-DPG's chosen 0.96, 0.96, 0.95. RT2: DDPG 2.04, 1.31, 0.86 (best -416.3 at 130, seed 2); TD3 1.90, 2.60, 1.26
+#   (best -569.6); MPQ-DPG's utd2 0.83, 0.86, 0.70.
 # n4 on RT2 tracked on seed 2 only, from episode 120 (4.51 x LOS-PID over 100-150); seeds 0 and 1 not by 150.
 # random on RT2: seed 0 not learned by 90 (stopped); seeds 1 and 2 1.58 and 1.55, as close as EABE's 1.52, 1.34, 3.59.
 # The generalist, mpqdpg-n2-avg1e-4-general: avg1e-4 trained on RemusTracking-Random-v0 (a new reference
