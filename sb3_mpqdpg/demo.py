@@ -1,6 +1,6 @@
 """The main job (``make demo``): train MPQ-DPG on the REMUS RT1 task, evaluate it and plot it.
 
-    python -m sb3_mpqdpg.demo [--timesteps 150000] [--trajectory RT1] [--conf zoo_configs/mpqdpg_tracking.yml]
+    python -m sb3_mpqdpg.demo [--timesteps 120000] [--trajectory RT1] [--conf zoo_configs/mpqdpg_tracking.yml]
                               [--n-actors 2] [--n-critics 2] [--out demo_output] [--seed 0] [--threads 1] [--resume]
                               [--select-every 10000] [--select-starts 20]
     python -m sb3_mpqdpg.demo --replay [--trajectory RT1] [--agents trained_agents] [--algo mpqdpg] [--exp-id 1]   # make demo MODE=replay
@@ -26,8 +26,11 @@ Every ``--select-every`` steps (10 000: ten episodes; 0: never) the deterministi
 the fixed start too, draws it beside the final policy, and returns its summary (with the final policy's total
 as ``final_total_reward``).
 
-The default budget (150 000 steps, 150 episodes) takes about 25 minutes on one CPU core with the default config
-(102 steps/s measured, nothing else running); the paper trains for 1 500 000 steps (``--timesteps 1500000``). A run is checkpointed every
+The default budget (120 000 steps, 120 episodes) takes about 20 minutes on one CPU core with the default config
+(150 000 steps, the study's 150 episodes, took 25.2 minutes alone, 102 steps/s; 120 000 took 22.4 minutes with
+another training run on the second core for two thirds of it); a shorter budget trains the first steps of a longer
+one to the bit, so ``--timesteps 150000`` goes on to the study's budget. The paper trains for 1 500 000 steps
+(``--timesteps 1500000``). A run is checkpointed every
 ``--checkpoint-freq`` steps and a second run with ``--resume`` continues from the last checkpoint.
 """
 
@@ -59,7 +62,7 @@ DEFAULT_CONF = Path(__file__).resolve().parents[1] / "zoo_configs" / "mpqdpg_tra
 
 def parse_args(argv=None) -> argparse.Namespace:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--timesteps", type=int, default=150_000, help="training budget in env steps")
+    parser.add_argument("--timesteps", type=int, default=120_000, help="training budget in env steps")
     parser.add_argument("--threads", type=int, default=1,
                         help="torch threads (1: with 400-300 nets two threads are only ~13%% faster here, "
                              "and much slower when another process uses the CPU)")  # fmt: skip
