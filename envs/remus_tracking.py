@@ -26,10 +26,12 @@ from envs.remus import INTEGRATORS, MAX_RUDDER, MAX_THRUST, RemusCoefficients, i
 from envs.trajectories import (
     PAPER_TASKS,
     RANDOM_FAMILIES,
+    RANDOM_MIN_RADIUS,
     InitialStateRanges,
     TrackingTask,
     Trajectory,
     check_random_families,
+    check_random_min_radius,
     draw_reference,
     random_start_ranges,
 )
@@ -130,6 +132,8 @@ class RemusTrackingEnv(gym.Env):
         error at reset, in the body frame over 1 m: integral action for a steady offset (None: off).
     :param random_families: ``trajectory="random"``: the families drawn from, any of
         ``("circle", "spiral", "sine", "line")`` (all by default).
+    :param random_min_radius: ours, ``trajectory="random"``: the smallest radius of curvature of a drawn
+        reference, in metres, from 6.5 (above the vehicle's 6.05 m steady full-rudder turn) to 24 (default 8).
     :param current: ours, an ocean current (:class:`envs.disturbances.OceanCurrent`, or a mapping of its
         fields, or a speed in m/s; None: still water, the paper's). With a current, the state's ``u`` and
         ``v`` are the velocities relative to the water and ``info["current"]`` the current's earth-frame
@@ -196,6 +200,7 @@ class RemusTrackingEnv(gym.Env):
     fine_scale: float | None = None
     integral_time: float | None = None
     random_families: tuple[str, ...] = RANDOM_FAMILIES
+    random_min_radius: float = RANDOM_MIN_RADIUS
     thrust_map: str = "linear"
     action_repeat: int = 1
     residual: str | None = None
@@ -236,6 +241,7 @@ class RemusTrackingEnv(gym.Env):
         fine_scale: float | None = None,
         integral_time: float | None = None,
         random_families: tuple[str, ...] | list[str] = RANDOM_FAMILIES,
+        random_min_radius: float = RANDOM_MIN_RADIUS,
         current: OceanCurrent | Mapping[str, Any] | float | None = None,
         coefficient_uncertainty: float = 0.0,
         plant_coefficients: RemusCoefficients | None = None,
@@ -255,7 +261,7 @@ class RemusTrackingEnv(gym.Env):
             integrator=integrator, substeps=substeps, coefficients=coefficients, render_mode=render_mode,
             observation=observation, lookahead=lookahead, position_scale=position_scale, reward=reward,
             cost_scale=cost_scale, precision_scale=precision_scale, fine_scale=fine_scale, integral_time=integral_time,
-            random_families=random_families,
+            random_families=random_families, random_min_radius=random_min_radius,
             current=current, coefficient_uncertainty=coefficient_uncertainty, plant_coefficients=plant_coefficients,
             sensor_noise=sensor_noise, max_rudder_rate=max_rudder_rate, thrust_time_constant=thrust_time_constant,
             thrust_map=thrust_map, disturbance_probability=disturbance_probability, action_repeat=action_repeat,
@@ -265,6 +271,7 @@ class RemusTrackingEnv(gym.Env):
         self._check_precision_channels(fine_scale, integral_time)
         self._check_precision_scale(precision_scale)
         self.random_families = check_random_families(random_families)
+        self.random_min_radius = check_random_min_radius(random_min_radius)
         self._random_reference = isinstance(trajectory, str) and trajectory == "random"
         if self._random_reference and self.observation != "tracking":
             raise ValueError(
@@ -457,7 +464,9 @@ class RemusTrackingEnv(gym.Env):
 
     def _resolve_task(self, trajectory, initial_state_ranges, position_bounds) -> TrackingTask:
         if isinstance(trajectory, str) and trajectory == "random":  # redrawn at every reset; this one until then
-            reference = draw_reference(np.random.default_rng(0), self.episode_steps * self.Ts, self.random_families)
+            reference = draw_reference(
+                np.random.default_rng(0), self.episode_steps * self.Ts, self.random_families, self.random_min_radius
+            )
             ranges, bounds = random_start_ranges(reference, self.Ts), RANDOM_POSITION_BOUNDS
         elif isinstance(trajectory, str):
             if trajectory not in PAPER_TASKS:
@@ -613,7 +622,9 @@ class RemusTrackingEnv(gym.Env):
         """
         super().reset(seed=seed)
         if self._random_reference:  # a new reference, then the start around it, both from self.np_random
-            self._set_reference(draw_reference(self.np_random, self.episode_steps * self.Ts, self.random_families))
+            self._set_reference(
+                draw_reference(self.np_random, self.episode_steps * self.Ts, self.random_families, self.random_min_radius)
+            )
             self.initial_state_ranges = self._merge_start_ranges(
                 random_start_ranges(self.reference, self.Ts), self._start_overrides
             )

@@ -88,8 +88,12 @@ PAPER_TASKS: dict[str, TrackingTask] = {
 RANDOM_FAMILIES = ("circle", "spiral", "sine", "line")
 #: Speed along every drawn reference, m/s (the vehicle's top speed is ~7.3 m/s at full thrust).
 RANDOM_SPEED_RANGE = (0.5, 2.0)
-#: Smallest radius of curvature of a drawn reference, m: the vehicle's steady full-rudder turn is ~6 m.
+#: Smallest radius of curvature of a drawn reference by default, m: the vehicle's steady full-rudder turn is
+#: 6.05 m (``envs.controllers.steady_turn_radius``).
 RANDOM_MIN_RADIUS = 8.0
+#: The least ``min_radius`` a draw takes, m: above the vehicle's steady full-rudder turn (6.05 m), so every drawn
+#: reference stays one the vehicle can follow (RT1 ends at 5 m, RT2's crests are 4.05 m).
+RANDOM_MIN_RADIUS_FLOOR = 6.5
 #: Largest radius of the circles and spirals, m.
 RANDOM_MAX_RADIUS = 25.0
 
@@ -144,14 +148,36 @@ def check_random_families(families) -> tuple[str, ...]:
     return names
 
 
-def draw_reference(rng: np.random.Generator, duration: float, families: tuple[str, ...] = RANDOM_FAMILIES) -> RandomReference:
+def check_random_min_radius(min_radius) -> float:
+    """``min_radius`` as a float in [:data:`RANDOM_MIN_RADIUS_FLOOR`, :data:`RANDOM_MAX_RADIUS` - 1], or
+    ``ValueError`` naming the argument and the allowed range."""
+    hi = RANDOM_MAX_RADIUS - 1.0
+    if (
+        isinstance(min_radius, bool)
+        or not isinstance(min_radius, (int, float, np.integer, np.floating))
+        or not (RANDOM_MIN_RADIUS_FLOOR <= float(min_radius) <= hi)
+    ):
+        raise ValueError(
+            f"random_min_radius must be a number of metres in [{RANDOM_MIN_RADIUS_FLOOR}, {hi}], got {min_radius!r}"
+        )
+    return float(min_radius)
+
+
+def draw_reference(
+    rng: np.random.Generator,
+    duration: float,
+    families: tuple[str, ...] = RANDOM_FAMILIES,
+    min_radius: float = RANDOM_MIN_RADIUS,
+) -> RandomReference:
     """Draw a feasible reference for an episode of ``duration`` seconds (ours).
 
     The family is uniform over ``families``; its shape is drawn so that the speed along it stays in
-    :data:`RANDOM_SPEED_RANGE` and its radius of curvature at or above :data:`RANDOM_MIN_RADIUS` over
-    the whole episode, and its direction uniform in [-pi, pi). It starts at the origin.
+    :data:`RANDOM_SPEED_RANGE` and its radius of curvature at or above ``min_radius`` (m, at least
+    :data:`RANDOM_MIN_RADIUS_FLOOR`) over the whole episode, and its direction uniform in [-pi, pi).
+    It starts at the origin.
     """
     families = check_random_families(families)
+    min_radius = check_random_min_radius(min_radius)
     if not (math.isfinite(duration) and duration > 0):
         raise ValueError(f"duration must be a positive number of seconds, got {duration!r}")
     v_lo, v_hi = RANDOM_SPEED_RANGE
@@ -160,21 +186,21 @@ def draw_reference(rng: np.random.Generator, duration: float, families: tuple[st
     if family == "line":
         params: tuple[float, ...] = (float(rng.uniform(v_lo, v_hi)),)
     elif family == "circle":
-        params = (float(rng.uniform(RANDOM_MIN_RADIUS, RANDOM_MAX_RADIUS)), float(rng.uniform(v_lo, v_hi)), turn)
+        params = (float(rng.uniform(min_radius, RANDOM_MAX_RADIUS)), float(rng.uniform(v_lo, v_hi)), turn)
     elif family == "spiral":
         # 1 m to spare: a shrinking spiral curves tighter than its radius (8.6 m at R = 9 m at the most)
-        r0, r1 = (float(r) for r in rng.uniform(RANDOM_MIN_RADIUS + 1.0, RANDOM_MAX_RADIUS, size=2))
+        r0, r1 = (float(r) for r in rng.uniform(min_radius + 1.0, RANDOM_MAX_RADIUS, size=2))
         r1 = min(max(r1, r0 - 0.2 * duration), r0 + 0.2 * duration)  # |dR/dt| <= 0.2 m/s (RT1: 0.1 m/s)
         # speed^2 = (R w)^2 + dR/dt^2: v_lo <= min(R) w and (max(R) w)^2 + dR/dt^2 <= v_hi^2
-        # (possible since RANDOM_MAX_RADIUS / RANDOM_MIN_RADIUS < v_hi / v_lo with room for dR/dt)
+        # (possible since RANDOM_MAX_RADIUS / (RANDOM_MIN_RADIUS_FLOOR + 1) < v_hi / v_lo with room for dR/dt)
         rate = (r1 - r0) / duration
         w = float(rng.uniform(v_lo / min(r0, r1), math.sqrt(v_hi**2 - rate**2) / max(r0, r1)))
         params = (r0, r1, w, turn, float(duration))
-    else:  # sine: speed <= sqrt(U^2 + (A k)^2) <= v_hi and radius at the crests U^2 / (A k^2) >= RANDOM_MIN_RADIUS
+    else:  # sine: speed <= sqrt(U^2 + (A k)^2) <= v_hi and radius at the crests U^2 / (A k^2) >= min_radius
         speed = float(rng.uniform(v_lo, 0.75 * v_hi))
         period = float(rng.uniform(20.0, 60.0))
         k = 2.0 * math.pi / period
-        a_max = min(math.sqrt(v_hi**2 - speed**2) / k, speed**2 / (RANDOM_MIN_RADIUS * k * k))
+        a_max = min(math.sqrt(v_hi**2 - speed**2) / k, speed**2 / (min_radius * k * k))
         params = (speed, float(rng.uniform(0.0, a_max)), period)
     return RandomReference(family, params, float(rng.uniform(-math.pi, math.pi)))
 

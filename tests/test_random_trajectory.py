@@ -10,7 +10,7 @@ from gymnasium.utils.env_checker import check_env as gym_check_env
 
 import envs  # registers RemusTracking-Random-v0
 from envs import RANDOM_FAMILIES, RemusTrackingEnv, draw_reference
-from envs.trajectories import RANDOM_MIN_RADIUS, RANDOM_SPEED_RANGE, RandomReference
+from envs.trajectories import RANDOM_MIN_RADIUS, RANDOM_MIN_RADIUS_FLOOR, RANDOM_SPEED_RANGE, RandomReference
 from envs.controllers.base import steady_turn_radius
 
 DT = 0.05
@@ -27,23 +27,40 @@ def _speed_and_radius(reference, duration=100.0):
     return speed, 1.0 / np.maximum(curvature, 1e-12), p
 
 
-def test_every_drawn_reference_is_finite_and_feasible_for_the_vehicle():
+@pytest.mark.parametrize("min_radius", [RANDOM_MIN_RADIUS, RANDOM_MIN_RADIUS_FLOOR, 24.0])
+def test_every_drawn_reference_is_finite_and_feasible_for_the_vehicle(min_radius):
     # the vehicle turns tighter than any drawn reference: its steady full-rudder turn
-    assert steady_turn_radius() < RANDOM_MIN_RADIUS
-    seen = set()
+    assert steady_turn_radius() < RANDOM_MIN_RADIUS_FLOOR <= RANDOM_MIN_RADIUS
+    seen, tightest = set(), math.inf
     lo, hi = RANDOM_SPEED_RANGE
     for seed in range(400):
-        reference = draw_reference(np.random.default_rng(seed), 100.0)
+        reference = draw_reference(np.random.default_rng(seed), 100.0, min_radius=min_radius)
         seen.add(reference.family)
         speed, radius, p = _speed_and_radius(reference)
         assert np.all(np.isfinite(p)), (seed, reference)
         np.testing.assert_allclose(p[1], [0.0, 0.0], atol=1e-12)  # every reference starts at the origin
         assert lo - 1e-3 <= speed.min() and speed.max() <= hi + 1e-3, (seed, reference, speed.min(), speed.max())
-        assert radius.min() >= RANDOM_MIN_RADIUS - 1e-2, (seed, reference, radius.min())
+        assert radius.min() >= min_radius - 1e-2, (seed, reference, radius.min())
+        tightest = min(tightest, radius.min())
     assert seen == set(RANDOM_FAMILIES)
+    assert tightest < min_radius + 0.5  # the draws reach down to min_radius, not only to the default
     for seed in range(100):  # short episodes too (a spiral's radius changes at most 0.2 m/s)
-        speed, radius, _ = _speed_and_radius(draw_reference(np.random.default_rng(seed), 4.0), 4.0)
-        assert lo - 1e-3 <= speed.min() and speed.max() <= hi + 1e-3 and radius.min() >= RANDOM_MIN_RADIUS - 1e-2
+        reference = draw_reference(np.random.default_rng(seed), 4.0, min_radius=min_radius)
+        speed, radius, _ = _speed_and_radius(reference, 4.0)
+        assert lo - 1e-3 <= speed.min() and speed.max() <= hi + 1e-3 and radius.min() >= min_radius - 1e-2
+
+
+def test_the_env_draws_references_down_to_its_random_min_radius():
+    def tightest(env):
+        radii = []
+        for seed in range(100):
+            env.reset(seed=seed)
+            radii.append(_speed_and_radius(env.reference)[1].min())
+        return min(radii)
+
+    default = RemusTrackingEnv("random", observation="tracking", random_families=["circle"])
+    tight = RemusTrackingEnv("random", observation="tracking", random_families=["circle"], random_min_radius=6.5)
+    assert RANDOM_MIN_RADIUS - 1e-2 <= tightest(default) and 6.5 - 1e-2 <= tightest(tight) < RANDOM_MIN_RADIUS
 
 
 @pytest.mark.parametrize(
@@ -123,6 +140,11 @@ def test_families_can_be_chosen_and_an_env_with_a_drawn_reference_pickles():
         ({"random_families": ["circle", "helix"]}, "random_families"),
         ({"random_families": []}, "random_families"),
         ({"random_families": "circle"}, "random_families"),
+        ({"random_min_radius": 6.0}, "random_min_radius"),
+        ({"random_min_radius": 30.0}, "random_min_radius"),
+        ({"random_min_radius": float("nan")}, "random_min_radius"),
+        ({"random_min_radius": True}, "random_min_radius"),
+        ({"random_min_radius": "8"}, "random_min_radius"),
         ({"observation": "paper"}, "observation='tracking'"),
     ],
 )
