@@ -282,3 +282,9 @@ variants:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {critic_selection: random, actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5}, seeds: [0, 1, 2]}
   mpqdpg-n2-avg1e-4-general:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001}, trajectories: [Random], seeds: [0, 1], eval_trajectories: [RT1, RT2]}
+  mpqdpg-n2-avg1e-4-general-radius6.5:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001}, env_kwargs: {random_min_radius: 6.5}, trajectories: [Random], seeds: [0, 1], eval_trajectories: [RT1, RT2]}
+  mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-general:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5}, trajectories: [Random], seeds: [0], eval_trajectories: [RT1, RT2]}
+  mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-general-radius6.5:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5, random_min_radius: 6.5}, trajectories: [Random], seeds: [0], eval_trajectories: [RT1, RT2]}
