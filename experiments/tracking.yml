@@ -174,10 +174,19 @@
 # - mpqdpg-n4-...-pre1e-3, mpqdpg-n2-random-...-pre1e-3: n = 4 and the random critic under RT1's chosen configuration.
 #   n4 1.22, 1.01 (seed 2 not run); random 0.95, 0.91, 0.95 (EABE 0.96, 0.96, 0.95): the ablation holds the goal too.
 # - ddpg-gamma0.98-precision0.5: DDPG with the discount of MPQ-DPG's chosen configuration, for a comparison of
-#   equally screened algorithms (not run).
+#   equally screened algorithms: 1.06, 1.15, 1.04 (at 0.99: 1.00, 1.12, 1.06); seed 2's -165.8 at 140 is the best
+#   single RT1 evaluation of any run, -186.9 at 150.
 # The generalist, mpqdpg-n2-avg1e-4-general: avg1e-4 trained on RemusTracking-Random-v0 (a new reference
 # at every reset: circles, spirals, sines, lines; docs/environment.md), evaluated on random references
 # (eval.csv) and on RT1 and RT2, which it never trains on (eval_RT1.csv, eval_RT2.csv).
+#   RT1 2.13, 1.57; RT2 1.99, 1.59 (x LOS-PID over 100-150): it runs wide where RT1's radius falls below 8 m, the
+#   tightest of its references, and at RT2's crests (4.05 m).
+# - avg1e-4-general-radius6.5: the same on references down to 6.5 m (the env's random_min_radius, ours): seed 0 not
+#   learned by 150, seed 1 2.19, 2.12. Not kept.
+# - ...-pre1e-3-general: RT1's chosen configuration on the random references, one seed: 2.02, 4.30 (best -268.7 and
+#   -807.5 at 140); ...-pre1e-3-general-radius6.5 the same down to 6.5 m: 2.26, 6.42 at 100-150 (best -251.6 and
+#   -793.1 at 150, still improving), carried on to 300 episodes (resumed at 150): 1.14, 1.19 over 250-300 (best -189.0 at 250, -611.1 at 270), not
+#   published: its best on the random references (episode 300) is -3 765.0 on RT2.
 name: tracking
 episodes: 150
 seeds: [0, 1]
@@ -287,4 +296,4 @@ variants:
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-general:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5}, trajectories: [Random], seeds: [0], eval_trajectories: [RT1, RT2]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-general-radius6.5:
-    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5, random_min_radius: 6.5}, trajectories: [Random], seeds: [0], eval_trajectories: [RT1, RT2]}
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5, random_min_radius: 6.5}, trajectories: [Random], seeds: [0], episodes: 300, eval_trajectories: [RT1, RT2]}
