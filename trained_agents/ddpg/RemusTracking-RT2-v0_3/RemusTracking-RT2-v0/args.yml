@@ -1,0 +1,4 @@
+env_kwargs:
+  observation: tracking
+  precision_scale: 0.5
+  reward: log

@@ -1,0 +1,22 @@
+spec: tracking
+variant: ddpg-precision0.5
+algo: ddpg
+conf: ddpg.yml
+hyperparams: {}
+reward_scale: 1.0
+trajectory: RT2
+seed: 2
+episode: 130
+timesteps: 130000
+eval_reward: -416.26654012106644
+eval_episodes: 20
+run_episodes_so_far: 150
+fixed_start_replay:
+  total_reward: -177.646
+  rms_error: 0.395
+  max_error: 1.626
+  tracking_cost: 156.02
+  effort_cost: 21.626
+  settled_rms_error: 0.261
+  lag: 0.071
+  offset: -0.032
