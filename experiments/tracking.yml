@@ -172,7 +172,7 @@
 # n4 on RT2 tracked on seed 2 only, from episode 120 (4.51 x LOS-PID over 100-150); seeds 0 and 1 not by 150.
 # random on RT2: seed 0 not learned by 90 (stopped); seeds 1 and 2 1.58 and 1.55, as close as EABE's 1.52, 1.34, 3.59.
 # - mpqdpg-n4-...-pre1e-3, mpqdpg-n2-random-...-pre1e-3: n = 4 and the random critic under RT1's chosen configuration.
-#   n4 1.22, 1.01 (seed 2 not run); random 0.95, 0.91, 0.95 (EABE 0.96, 0.96, 0.95): the ablation holds the goal too.
+#   n4 1.22, 1.01, 1.00; random 0.95, 0.91, 0.95 (EABE 0.96, 0.96, 0.95): the ablation holds the goal too.
 # - ddpg-gamma0.98-precision0.5: DDPG with the discount of MPQ-DPG's chosen configuration, for a comparison of
 #   equally screened algorithms: 1.06, 1.15, 1.04 (at 0.99: 1.00, 1.12, 1.06); seed 2's -165.8 at 140 is the best
 #   single RT1 evaluation of any run, -186.9 at 150.
