@@ -32,6 +32,7 @@ from envs.trajectories import (
     Trajectory,
     check_random_families,
     check_random_min_radius,
+    check_random_radius_law,
     draw_reference,
     random_start_ranges,
 )
@@ -134,6 +135,9 @@ class RemusTrackingEnv(gym.Env):
         ``("circle", "spiral", "sine", "line")`` (all by default).
     :param random_min_radius: ours, ``trajectory="random"``: the smallest radius of curvature of a drawn
         reference, in metres, from 6.5 (above the vehicle's 6.05 m steady full-rudder turn) to 24 (default 8).
+    :param random_radius_law: ours, ``trajectory="random"``: how the circles' and spirals' radii are drawn in
+        ``[random_min_radius, 25]`` m: ``"uniform"`` (default) or ``"curvature"`` (``1 / R`` uniform, so tight
+        curves are drawn as often as wide ones).
     :param current: ours, an ocean current (:class:`envs.disturbances.OceanCurrent`, or a mapping of its
         fields, or a speed in m/s; None: still water, the paper's). With a current, the state's ``u`` and
         ``v`` are the velocities relative to the water and ``info["current"]`` the current's earth-frame
@@ -201,6 +205,7 @@ class RemusTrackingEnv(gym.Env):
     integral_time: float | None = None
     random_families: tuple[str, ...] = RANDOM_FAMILIES
     random_min_radius: float = RANDOM_MIN_RADIUS
+    random_radius_law: str = "uniform"
     thrust_map: str = "linear"
     action_repeat: int = 1
     residual: str | None = None
@@ -242,6 +247,7 @@ class RemusTrackingEnv(gym.Env):
         integral_time: float | None = None,
         random_families: tuple[str, ...] | list[str] = RANDOM_FAMILIES,
         random_min_radius: float = RANDOM_MIN_RADIUS,
+        random_radius_law: str = "uniform",
         current: OceanCurrent | Mapping[str, Any] | float | None = None,
         coefficient_uncertainty: float = 0.0,
         plant_coefficients: RemusCoefficients | None = None,
@@ -261,7 +267,7 @@ class RemusTrackingEnv(gym.Env):
             integrator=integrator, substeps=substeps, coefficients=coefficients, render_mode=render_mode,
             observation=observation, lookahead=lookahead, position_scale=position_scale, reward=reward,
             cost_scale=cost_scale, precision_scale=precision_scale, fine_scale=fine_scale, integral_time=integral_time,
-            random_families=random_families, random_min_radius=random_min_radius,
+            random_families=random_families, random_min_radius=random_min_radius, random_radius_law=random_radius_law,
             current=current, coefficient_uncertainty=coefficient_uncertainty, plant_coefficients=plant_coefficients,
             sensor_noise=sensor_noise, max_rudder_rate=max_rudder_rate, thrust_time_constant=thrust_time_constant,
             thrust_map=thrust_map, disturbance_probability=disturbance_probability, action_repeat=action_repeat,
@@ -272,6 +278,7 @@ class RemusTrackingEnv(gym.Env):
         self._check_precision_scale(precision_scale)
         self.random_families = check_random_families(random_families)
         self.random_min_radius = check_random_min_radius(random_min_radius)
+        self.random_radius_law = check_random_radius_law(random_radius_law)
         self._random_reference = isinstance(trajectory, str) and trajectory == "random"
         if self._random_reference and self.observation != "tracking":
             raise ValueError(
@@ -465,7 +472,11 @@ class RemusTrackingEnv(gym.Env):
     def _resolve_task(self, trajectory, initial_state_ranges, position_bounds) -> TrackingTask:
         if isinstance(trajectory, str) and trajectory == "random":  # redrawn at every reset; this one until then
             reference = draw_reference(
-                np.random.default_rng(0), self.episode_steps * self.Ts, self.random_families, self.random_min_radius
+                np.random.default_rng(0),
+                self.episode_steps * self.Ts,
+                self.random_families,
+                self.random_min_radius,
+                self.random_radius_law,
             )
             ranges, bounds = random_start_ranges(reference, self.Ts), RANDOM_POSITION_BOUNDS
         elif isinstance(trajectory, str):
@@ -623,7 +634,13 @@ class RemusTrackingEnv(gym.Env):
         super().reset(seed=seed)
         if self._random_reference:  # a new reference, then the start around it, both from self.np_random
             self._set_reference(
-                draw_reference(self.np_random, self.episode_steps * self.Ts, self.random_families, self.random_min_radius)
+                draw_reference(
+                    self.np_random,
+                    self.episode_steps * self.Ts,
+                    self.random_families,
+                    self.random_min_radius,
+                    self.random_radius_law,
+                )
             )
             self.initial_state_ranges = self._merge_start_ranges(
                 random_start_ranges(self.reference, self.Ts), self._start_overrides

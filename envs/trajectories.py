@@ -96,6 +96,9 @@ RANDOM_MIN_RADIUS = 8.0
 RANDOM_MIN_RADIUS_FLOOR = 6.5
 #: Largest radius of the circles and spirals, m.
 RANDOM_MAX_RADIUS = 25.0
+#: How the circles' and spirals' radii are drawn in [min_radius, RANDOM_MAX_RADIUS]: ``"uniform"`` (the default) or
+#: ``"curvature"`` (ours: 1 / R uniform, so tight curves come as often as wide ones).
+RANDOM_RADIUS_LAWS = ("uniform", "curvature")
 
 
 @dataclass(frozen=True)
@@ -163,21 +166,38 @@ def check_random_min_radius(min_radius) -> float:
     return float(min_radius)
 
 
+def check_random_radius_law(law) -> str:
+    """``law`` if it is one of :data:`RANDOM_RADIUS_LAWS`, else ``ValueError`` naming the argument and the values."""
+    if not isinstance(law, str) or law not in RANDOM_RADIUS_LAWS:
+        raise ValueError(f"random_radius_law must be one of {RANDOM_RADIUS_LAWS}, got {law!r}")
+    return law
+
+
+def _draw_radii(rng: np.random.Generator, low: float, law: str, size: int | None = None):
+    """Radii in [low, RANDOM_MAX_RADIUS]: uniform, or with their curvature 1 / R uniform (``law="curvature"``)."""
+    if law == "curvature":
+        return 1.0 / rng.uniform(1.0 / RANDOM_MAX_RADIUS, 1.0 / low, size=size)
+    return rng.uniform(low, RANDOM_MAX_RADIUS, size=size)
+
+
 def draw_reference(
     rng: np.random.Generator,
     duration: float,
     families: tuple[str, ...] = RANDOM_FAMILIES,
     min_radius: float = RANDOM_MIN_RADIUS,
+    radius_law: str = "uniform",
 ) -> RandomReference:
     """Draw a feasible reference for an episode of ``duration`` seconds (ours).
 
     The family is uniform over ``families``; its shape is drawn so that the speed along it stays in
     :data:`RANDOM_SPEED_RANGE` and its radius of curvature at or above ``min_radius`` (m, at least
     :data:`RANDOM_MIN_RADIUS_FLOOR`) over the whole episode, and its direction uniform in [-pi, pi).
-    It starts at the origin.
+    It starts at the origin. ``radius_law`` (:data:`RANDOM_RADIUS_LAWS`) is how the circles' and spirals'
+    radii are drawn; a sine's amplitude is uniform, so its curvature at the crests already is.
     """
     families = check_random_families(families)
     min_radius = check_random_min_radius(min_radius)
+    radius_law = check_random_radius_law(radius_law)
     if not (math.isfinite(duration) and duration > 0):
         raise ValueError(f"duration must be a positive number of seconds, got {duration!r}")
     v_lo, v_hi = RANDOM_SPEED_RANGE
@@ -186,10 +206,10 @@ def draw_reference(
     if family == "line":
         params: tuple[float, ...] = (float(rng.uniform(v_lo, v_hi)),)
     elif family == "circle":
-        params = (float(rng.uniform(min_radius, RANDOM_MAX_RADIUS)), float(rng.uniform(v_lo, v_hi)), turn)
+        params = (float(_draw_radii(rng, min_radius, radius_law)), float(rng.uniform(v_lo, v_hi)), turn)
     elif family == "spiral":
         # 1 m to spare: a shrinking spiral curves tighter than its radius (8.6 m at R = 9 m at the most)
-        r0, r1 = (float(r) for r in rng.uniform(min_radius + 1.0, RANDOM_MAX_RADIUS, size=2))
+        r0, r1 = (float(r) for r in _draw_radii(rng, min_radius + 1.0, radius_law, size=2))
         r1 = min(max(r1, r0 - 0.2 * duration), r0 + 0.2 * duration)  # |dR/dt| <= 0.2 m/s (RT1: 0.1 m/s)
         # speed^2 = (R w)^2 + dR/dt^2: v_lo <= min(R) w and (max(R) w)^2 + dR/dt^2 <= v_hi^2
         # (possible since RANDOM_MAX_RADIUS / (RANDOM_MIN_RADIUS_FLOOR + 1) < v_hi / v_lo with room for dR/dt)

@@ -281,6 +281,8 @@ variants:
     {algo: ddpg, conf: zoo_configs/ddpg.yml, env_kwargs: {precision_scale: 0.5}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   ddpg-gamma0.98-precision0.5:
     {algo: ddpg, conf: zoo_configs/ddpg.yml, hyperparams: {gamma: 0.98}, env_kwargs: {precision_scale: 0.5}, seeds: [0, 1, 2]}
+  ddpg-precision0.5-mirror-utd2:
+    {algo: ddpg, conf: zoo_configs/ddpg.yml, hyperparams: {mirror_probability: 0.5, gradient_steps: 2}, env_kwargs: {precision_scale: 0.5}, trajectories: [RT2], seeds: [0, 1, 2]}
   mpqdpg-n4-avg1e-4:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {n_actors: 4, n_critics: 4, actor_averaging: 0.0001}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n2-random-avg1e-4:
@@ -296,4 +298,6 @@ variants:
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-general:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5}, trajectories: [Random], seeds: [0], eval_trajectories: [RT1, RT2]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-general-radius6.5:
-    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5, random_min_radius: 6.5}, trajectories: [Random], seeds: [0], episodes: 300, eval_trajectories: [RT1, RT2]}
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5, random_min_radius: 6.5}, trajectories: [Random], seeds: [0, 1], episodes: 300, eval_trajectories: [RT1, RT2]}
+  mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-general-radius6.5-curvature:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5, random_min_radius: 6.5, random_radius_law: curvature}, trajectories: [Random], seeds: [0], episodes: 300, eval_trajectories: [RT1, RT2]}

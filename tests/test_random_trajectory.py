@@ -10,7 +10,14 @@ from gymnasium.utils.env_checker import check_env as gym_check_env
 
 import envs  # registers RemusTracking-Random-v0
 from envs import RANDOM_FAMILIES, RemusTrackingEnv, draw_reference
-from envs.trajectories import RANDOM_MIN_RADIUS, RANDOM_MIN_RADIUS_FLOOR, RANDOM_SPEED_RANGE, RandomReference
+from envs.trajectories import (
+    RANDOM_MAX_RADIUS,
+    RANDOM_MIN_RADIUS,
+    RANDOM_MIN_RADIUS_FLOOR,
+    RANDOM_RADIUS_LAWS,
+    RANDOM_SPEED_RANGE,
+    RandomReference,
+)
 from envs.controllers.base import steady_turn_radius
 
 DT = 0.05
@@ -27,14 +34,18 @@ def _speed_and_radius(reference, duration=100.0):
     return speed, 1.0 / np.maximum(curvature, 1e-12), p
 
 
-@pytest.mark.parametrize("min_radius", [RANDOM_MIN_RADIUS, RANDOM_MIN_RADIUS_FLOOR, 24.0])
-def test_every_drawn_reference_is_finite_and_feasible_for_the_vehicle(min_radius):
+@pytest.mark.parametrize(
+    ("min_radius", "radius_law"),
+    [(RANDOM_MIN_RADIUS, "uniform"), (RANDOM_MIN_RADIUS_FLOOR, "uniform"), (24.0, "uniform")]
+    + [(RANDOM_MIN_RADIUS_FLOOR, "curvature"), (24.0, "curvature")],
+)
+def test_every_drawn_reference_is_finite_and_feasible_for_the_vehicle(min_radius, radius_law):
     # the vehicle turns tighter than any drawn reference: its steady full-rudder turn
     assert steady_turn_radius() < RANDOM_MIN_RADIUS_FLOOR <= RANDOM_MIN_RADIUS
     seen, tightest = set(), math.inf
     lo, hi = RANDOM_SPEED_RANGE
     for seed in range(400):
-        reference = draw_reference(np.random.default_rng(seed), 100.0, min_radius=min_radius)
+        reference = draw_reference(np.random.default_rng(seed), 100.0, min_radius=min_radius, radius_law=radius_law)
         seen.add(reference.family)
         speed, radius, p = _speed_and_radius(reference)
         assert np.all(np.isfinite(p)), (seed, reference)
@@ -45,7 +56,7 @@ def test_every_drawn_reference_is_finite_and_feasible_for_the_vehicle(min_radius
     assert seen == set(RANDOM_FAMILIES)
     assert tightest < min_radius + 0.5  # the draws reach down to min_radius, not only to the default
     for seed in range(100):  # short episodes too (a spiral's radius changes at most 0.2 m/s)
-        reference = draw_reference(np.random.default_rng(seed), 4.0, min_radius=min_radius)
+        reference = draw_reference(np.random.default_rng(seed), 4.0, min_radius=min_radius, radius_law=radius_law)
         speed, radius, _ = _speed_and_radius(reference, 4.0)
         assert lo - 1e-3 <= speed.min() and speed.max() <= hi + 1e-3 and radius.min() >= min_radius - 1e-2
 
@@ -61,6 +72,23 @@ def test_the_env_draws_references_down_to_its_random_min_radius():
     default = RemusTrackingEnv("random", observation="tracking", random_families=["circle"])
     tight = RemusTrackingEnv("random", observation="tracking", random_families=["circle"], random_min_radius=6.5)
     assert RANDOM_MIN_RADIUS - 1e-2 <= tightest(default) and 6.5 - 1e-2 <= tightest(tight) < RANDOM_MIN_RADIUS
+
+
+def test_the_curvature_law_draws_tight_circles_as_often_as_wide_ones():
+    def radii(law):
+        draws = [draw_reference(np.random.default_rng(s), 100.0, ("circle",), 6.5, law) for s in range(2000)]
+        return np.array([d.params[0] for d in draws])
+
+    uniform, curvature = radii("uniform"), radii("curvature")
+    assert uniform.min() >= 6.5 and curvature.min() >= 6.5 and max(uniform.max(), curvature.max()) <= RANDOM_MAX_RADIUS
+    # radius uniform: a half below (6.5 + 25) / 2; curvature uniform: a half below 1 / mean(1 / 6.5, 1 / 25)
+    assert np.mean(uniform < 15.75) == pytest.approx(0.5, abs=0.04)
+    assert np.mean(curvature < 2.0 / (1 / 6.5 + 1 / 25)) == pytest.approx(0.5, abs=0.04)
+    assert np.mean(curvature < 8.0) > 2.5 * np.mean(uniform < 8.0)  # 25 % against 8 % of the circles below 8 m
+    env = RemusTrackingEnv("random", observation="tracking", random_families=["circle"], random_radius_law="curvature")
+    env.reset(seed=3)
+    assert env.reference == draw_reference(np.random.default_rng(3), 100.0, ("circle",), RANDOM_MIN_RADIUS, "curvature")
+    assert RANDOM_RADIUS_LAWS[0] == RemusTrackingEnv.random_radius_law == "uniform"
 
 
 @pytest.mark.parametrize(
@@ -145,6 +173,8 @@ def test_families_can_be_chosen_and_an_env_with_a_drawn_reference_pickles():
         ({"random_min_radius": float("nan")}, "random_min_radius"),
         ({"random_min_radius": True}, "random_min_radius"),
         ({"random_min_radius": "8"}, "random_min_radius"),
+        ({"random_radius_law": "log"}, "random_radius_law"),
+        ({"random_radius_law": None}, "random_radius_law"),
         ({"observation": "paper"}, "observation='tracking'"),
     ],
 )
