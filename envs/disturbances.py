@@ -24,6 +24,7 @@ from dataclasses import dataclass, fields, replace
 import numpy as np
 
 from envs.remus import RemusCoefficients, wrap_angle
+from envs.validation import is_finite_number, is_number
 
 CURRENT_MODELS = ("constant", "gauss-markov")
 #: The coefficients of Appendix A that model the water (all but the rigid body's m, xg and Izz).
@@ -45,18 +46,8 @@ def without_disturbances(env_kwargs: Mapping) -> dict:
     return {key: value for key, value in env_kwargs.items() if key not in DISTURBANCE_OPTIONS}
 
 
-def _is_number(value) -> bool:
-    """An int or float, numpy's included, and not a bool (``True`` is an int to Python)."""
-    return isinstance(value, (int, float, np.floating, np.integer)) and not isinstance(value, bool)
-
-
-def _is_finite_number(value) -> bool:
-    """A finite :func:`_is_number`."""
-    return _is_number(value) and math.isfinite(value)
-
-
 def _non_negative(name: str, value: float) -> float:
-    if not (_is_finite_number(value) and value >= 0):
+    if not (is_finite_number(value) and value >= 0):
         raise ValueError(f"{name} must be a finite number >= 0, got {value!r}")
     return float(value)
 
@@ -64,7 +55,7 @@ def _non_negative(name: str, value: float) -> float:
 def _positive_or_none(name: str, value: float | None) -> float | None:
     if value is None:
         return None
-    if not (_is_finite_number(value) and value > 0):
+    if not (is_finite_number(value) and value > 0):
         raise ValueError(f"{name} must be None (off) or a positive finite number, got {value!r}")
     return float(value)
 
@@ -103,7 +94,7 @@ class OceanCurrent:
         else:
             object.__setattr__(self, "speed", _non_negative("current speed", self.speed))
         if self.direction is not None:
-            if not _is_finite_number(self.direction):
+            if not is_finite_number(self.direction):
                 raise ValueError(f"current direction must be None (drawn) or a finite angle in rad, got {self.direction!r}")
             object.__setattr__(self, "direction", float(self.direction))
         if self.model not in CURRENT_MODELS:
@@ -124,7 +115,7 @@ class OceanCurrent:
             if unknown:
                 raise ValueError(f"current has unknown keys {sorted(unknown)}; use {[f.name for f in fields(cls)]}")
             return cls(**option)
-        if _is_number(option):
+        if is_number(option):
             return cls(speed=option)  # its speed check refuses a negative or non-finite one
         raise ValueError(f"current must be None, a speed in m/s, a mapping or an OceanCurrent, got {option!r}")
 
@@ -157,14 +148,14 @@ class OceanCurrent:
 
 def check_uncertainty(k: float) -> float:
     """``k`` of :func:`perturb_coefficients`: a number in [0, 1)."""
-    if not (_is_finite_number(k) and 0.0 <= k < 1.0):
+    if not (is_finite_number(k) and 0.0 <= k < 1.0):
         raise ValueError(f"coefficient_uncertainty must be in [0, 1), got {k!r}")
     return float(k)
 
 
 def check_probability(p: float) -> float:
     """``disturbance_probability``: the share of episodes with their disturbances on, a number in [0, 1]."""
-    if not (_is_finite_number(p) and 0.0 <= p <= 1.0):
+    if not (is_finite_number(p) and 0.0 <= p <= 1.0):
         raise ValueError(f"disturbance_probability must be in [0, 1], got {p!r}")
     return float(p)
 

@@ -36,6 +36,7 @@ from envs.trajectories import (
     draw_reference,
     random_start_ranges,
 )
+from envs.validation import is_positive_finite, is_positive_int
 
 #: Normalisation bounds of (u, v, r), ours: u covers +-7.3 m/s (top speed at +-86 N), v and r
 #: cover the steady full-rudder turn at full thrust (v ~ 0.37 m/s, r ~ -1.0 rad/s) twice over.
@@ -299,7 +300,7 @@ class RemusTrackingEnv(gym.Env):
         # the error average's decay per control period (integral_time): exp(-Ts / integral_time)
         self._integral_decay = None if self.integral_time is None else math.exp(-self.Ts / self.integral_time)
         self.episode_steps = int(episode_steps)
-        if not (isinstance(action_repeat, (int, np.integer)) and not isinstance(action_repeat, bool) and action_repeat >= 1):
+        if not is_positive_int(action_repeat):
             raise ValueError(f"action_repeat must be an integer >= 1 (control periods per action), got {action_repeat!r}")
         self.action_repeat = int(action_repeat)
         self.integrator = integrator
@@ -373,12 +374,12 @@ class RemusTrackingEnv(gym.Env):
             raise ValueError(
                 f"lookahead must be a sequence of positive integers (control periods), got {lookahead!r}"
             ) from None
-        if not steps or not all(isinstance(j, (int, np.integer)) and not isinstance(j, bool) and j >= 1 for j in steps):
+        if not steps or not all(is_positive_int(j) for j in steps):
             raise ValueError(
                 f"lookahead must be a non-empty sequence of positive integers (control periods), got {lookahead!r}"
             )
         for name, value in (("position_scale", position_scale), ("cost_scale", cost_scale)):
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+            if not is_positive_finite(value):
                 raise ValueError(f"{name} must be a positive finite number, got {value!r}")
         self.observation, self.reward_mode = observation, reward
         self.lookahead = tuple(int(j) for j in steps)
@@ -386,7 +387,7 @@ class RemusTrackingEnv(gym.Env):
 
     def _check_precision_channels(self, fine_scale, integral_time) -> None:
         for name, value in (("fine_scale", fine_scale), ("integral_time", integral_time)):
-            if value is not None and not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+            if value is not None and not is_positive_finite(value):
                 raise ValueError(f"{name} must be None (off) or a positive finite number, got {value!r}")
             if value is not None and self.observation != "tracking":
                 raise ValueError(f"{name} is a channel of observation='tracking', got observation={self.observation!r}")
@@ -395,10 +396,7 @@ class RemusTrackingEnv(gym.Env):
         self._integral = (0.0, 0.0)  # the error's exponential average, earth frame (integral_time)
 
     def _check_precision_scale(self, precision_scale) -> None:
-        if precision_scale is not None and not (
-            isinstance(precision_scale, (int, float)) and not isinstance(precision_scale, bool)
-            and math.isfinite(precision_scale) and precision_scale > 0
-        ):  # fmt: skip
+        if precision_scale is not None and not is_positive_finite(precision_scale):
             raise ValueError(
                 f"precision_scale must be None (off) or a positive finite number of metres, got {precision_scale!r}"
             )
@@ -424,8 +422,7 @@ class RemusTrackingEnv(gym.Env):
 
         if residual is not None and residual not in CONTROLLERS:
             raise ValueError(f"residual must be None (off) or one of {sorted(CONTROLLERS)}, got {residual!r}")
-        if not (isinstance(residual_scale, (int, float)) and not isinstance(residual_scale, bool)
-                and math.isfinite(residual_scale) and residual_scale > 0):  # fmt: skip
+        if not is_positive_finite(residual_scale):
             raise ValueError(f"residual_scale must be a positive finite number, got {residual_scale!r}")
         self.residual, self.residual_scale = residual, float(residual_scale)
         self._residual_controller = None if residual is None else make_controller(residual, self)

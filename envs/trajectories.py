@@ -12,6 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from envs.validation import is_number
+
 Trajectory = Callable[[float], "np.ndarray | tuple[float, float]"]
 
 
@@ -155,11 +157,7 @@ def check_random_min_radius(min_radius) -> float:
     """``min_radius`` as a float in [:data:`RANDOM_MIN_RADIUS_FLOOR`, :data:`RANDOM_MAX_RADIUS` - 1], or
     ``ValueError`` naming the argument and the allowed range."""
     hi = RANDOM_MAX_RADIUS - 1.0
-    if (
-        isinstance(min_radius, bool)
-        or not isinstance(min_radius, (int, float, np.integer, np.floating))
-        or not (RANDOM_MIN_RADIUS_FLOOR <= float(min_radius) <= hi)
-    ):
+    if not (is_number(min_radius) and RANDOM_MIN_RADIUS_FLOOR <= float(min_radius) <= hi):
         raise ValueError(
             f"random_min_radius must be a number of metres in [{RANDOM_MIN_RADIUS_FLOOR}, {hi}], got {min_radius!r}"
         )

@@ -36,8 +36,13 @@ def _speed_and_radius(reference, duration=100.0):
 
 @pytest.mark.parametrize(
     ("min_radius", "radius_law"),
-    [(RANDOM_MIN_RADIUS, "uniform"), (RANDOM_MIN_RADIUS_FLOOR, "uniform"), (24.0, "uniform")]
-    + [(RANDOM_MIN_RADIUS_FLOOR, "curvature"), (24.0, "curvature")],
+    [
+        (RANDOM_MIN_RADIUS, "uniform"),
+        (RANDOM_MIN_RADIUS_FLOOR, "uniform"),
+        (24.0, "uniform"),
+        (RANDOM_MIN_RADIUS_FLOOR, "curvature"),
+        (24.0, "curvature"),
+    ],
 )
 def test_every_drawn_reference_is_finite_and_feasible_for_the_vehicle(min_radius, radius_law):
     # the vehicle turns tighter than any drawn reference: its steady full-rudder turn

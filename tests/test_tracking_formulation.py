@@ -246,11 +246,14 @@ def test_rt2_reference_velocity_feeds_forward():
         ({"position_scale": 0.0}, "position_scale"),
         ({"cost_scale": -1.0}, "cost_scale"),
         ({"cost_scale": math.inf}, "cost_scale"),
+        ({"cost_scale": True}, "cost_scale"),
+        ({"position_scale": True}, "position_scale"),
         ({"reward": "log", "precision_scale": 0.0}, "precision_scale"),
         ({"reward": "log", "precision_scale": math.nan}, "precision_scale"),
         ({"reward": "log", "precision_scale": True}, "precision_scale"),
         ({"precision_scale": 0.5}, "precision_scale"),  # a term of reward='log' only
         ({"observation": "tracking", "fine_scale": 0.0}, "fine_scale"),
+        ({"observation": "tracking", "fine_scale": True}, "fine_scale"),
         ({"observation": "tracking", "integral_time": -2.0}, "integral_time"),
         ({"integral_time": 10.0}, "integral_time"),  # a channel of the tracking observation only
         ({"thrust_map": "quadratic"}, "thrust_map"),
