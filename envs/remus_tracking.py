@@ -27,12 +27,14 @@ from envs.trajectories import (
     PAPER_TASKS,
     RANDOM_FAMILIES,
     RANDOM_MIN_RADIUS,
+    RANDOM_START_HEADING,
     InitialStateRanges,
     TrackingTask,
     Trajectory,
     check_random_families,
     check_random_min_radius,
     check_random_radius_law,
+    check_random_start_heading,
     draw_reference,
     random_start_ranges,
 )
@@ -139,6 +141,9 @@ class RemusTrackingEnv(gym.Env):
     :param random_radius_law: ours, ``trajectory="random"``: how the circles' and spirals' radii are drawn in
         ``[random_min_radius, 25]`` m: ``"uniform"`` (default) or ``"curvature"`` (``1 / R`` uniform, so tight
         curves are drawn as often as wide ones).
+    :param random_start_heading: ours, ``trajectory="random"``: the start's heading is drawn within this many
+        radians of the drawn reference's direction at t = 0, in (0, pi] (default pi/4, the paper's range about
+        RT1's; RT2's starts are up to 1.35 rad, 77.5 deg, off its direction).
     :param current: ours, an ocean current (:class:`envs.disturbances.OceanCurrent`, or a mapping of its
         fields, or a speed in m/s; None: still water, the paper's). With a current, the state's ``u`` and
         ``v`` are the velocities relative to the water and ``info["current"]`` the current's earth-frame
@@ -207,6 +212,7 @@ class RemusTrackingEnv(gym.Env):
     random_families: tuple[str, ...] = RANDOM_FAMILIES
     random_min_radius: float = RANDOM_MIN_RADIUS
     random_radius_law: str = "uniform"
+    random_start_heading: float = RANDOM_START_HEADING
     thrust_map: str = "linear"
     action_repeat: int = 1
     residual: str | None = None
@@ -249,6 +255,7 @@ class RemusTrackingEnv(gym.Env):
         random_families: tuple[str, ...] | list[str] = RANDOM_FAMILIES,
         random_min_radius: float = RANDOM_MIN_RADIUS,
         random_radius_law: str = "uniform",
+        random_start_heading: float = RANDOM_START_HEADING,
         current: OceanCurrent | Mapping[str, Any] | float | None = None,
         coefficient_uncertainty: float = 0.0,
         plant_coefficients: RemusCoefficients | None = None,
@@ -269,6 +276,7 @@ class RemusTrackingEnv(gym.Env):
             observation=observation, lookahead=lookahead, position_scale=position_scale, reward=reward,
             cost_scale=cost_scale, precision_scale=precision_scale, fine_scale=fine_scale, integral_time=integral_time,
             random_families=random_families, random_min_radius=random_min_radius, random_radius_law=random_radius_law,
+            random_start_heading=random_start_heading,
             current=current, coefficient_uncertainty=coefficient_uncertainty, plant_coefficients=plant_coefficients,
             sensor_noise=sensor_noise, max_rudder_rate=max_rudder_rate, thrust_time_constant=thrust_time_constant,
             thrust_map=thrust_map, disturbance_probability=disturbance_probability, action_repeat=action_repeat,
@@ -280,6 +288,7 @@ class RemusTrackingEnv(gym.Env):
         self.random_families = check_random_families(random_families)
         self.random_min_radius = check_random_min_radius(random_min_radius)
         self.random_radius_law = check_random_radius_law(random_radius_law)
+        self.random_start_heading = check_random_start_heading(random_start_heading)
         self._random_reference = isinstance(trajectory, str) and trajectory == "random"
         if self._random_reference and self.observation != "tracking":
             raise ValueError(
@@ -475,7 +484,7 @@ class RemusTrackingEnv(gym.Env):
                 self.random_min_radius,
                 self.random_radius_law,
             )
-            ranges, bounds = random_start_ranges(reference, self.Ts), RANDOM_POSITION_BOUNDS
+            ranges, bounds = random_start_ranges(reference, self.Ts, self.random_start_heading), RANDOM_POSITION_BOUNDS
         elif isinstance(trajectory, str):
             if trajectory not in PAPER_TASKS:
                 raise ValueError(
@@ -640,7 +649,7 @@ class RemusTrackingEnv(gym.Env):
                 )
             )
             self.initial_state_ranges = self._merge_start_ranges(
-                random_start_ranges(self.reference, self.Ts), self._start_overrides
+                random_start_ranges(self.reference, self.Ts, self.random_start_heading), self._start_overrides
             )
         ranges = self.initial_state_ranges
         state = self.np_random.uniform(ranges.low, ranges.high)

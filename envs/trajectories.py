@@ -98,6 +98,10 @@ RANDOM_MIN_RADIUS = 8.0
 RANDOM_MIN_RADIUS_FLOOR = 6.5
 #: Largest radius of the circles and spirals, m.
 RANDOM_MAX_RADIUS = 25.0
+#: Half-width of the start's heading range about a drawn reference's direction at t = 0, rad, by default: the
+#: paper's [pi/4, 3pi/4] about RT1's pi/2. RT2's starts, the same range about a sine that sets off at 57.5 deg,
+#: are up to 77.5 deg off its direction.
+RANDOM_START_HEADING = math.pi / 4
 #: How the circles' and spirals' radii are drawn in [min_radius, RANDOM_MAX_RADIUS]: ``"uniform"`` (the default) or
 #: ``"curvature"`` (ours: 1 / R uniform, so tight curves come as often as wide ones).
 RANDOM_RADIUS_LAWS = ("uniform", "curvature")
@@ -223,11 +227,18 @@ def draw_reference(
     return RandomReference(family, params, float(rng.uniform(-math.pi, math.pi)))
 
 
-def random_start_ranges(reference: Trajectory, dt: float = 0.1) -> InitialStateRanges:
-    """The paper's start offsets around a drawn reference: position ``d(0) +- 1 m``, heading within pi/4 of
-    the reference's direction at t = 0 (the paper's [pi/4, 3pi/4] about RT1's pi/2), and its (u, v, r) ranges."""
+def check_random_start_heading(heading) -> float:
+    """``heading`` as a float in (0, pi] (radians), or ``ValueError`` naming the argument and the range."""
+    if not (is_number(heading) and 0.0 < float(heading) <= math.pi):
+        raise ValueError(f"random_start_heading must be a number of radians in (0, pi], got {heading!r}")
+    return float(heading)
+
+
+def random_start_ranges(reference: Trajectory, dt: float = 0.1, heading: float = RANDOM_START_HEADING) -> InitialStateRanges:
+    """The paper's start offsets around a drawn reference: position ``d(0) +- 1 m``, heading within ``heading``
+    (rad; pi/4 by default, the paper's [pi/4, 3pi/4] about RT1's pi/2) of the reference's direction at t = 0,
+    and its (u, v, r) ranges."""
+    heading = check_random_start_heading(heading)
     d0, d1 = np.asarray(reference(0.0), dtype=np.float64), np.asarray(reference(dt), dtype=np.float64)
     chi = math.atan2(d1[1] - d0[1], d1[0] - d0[0])
-    return InitialStateRanges(
-        x=(d0[0] - 1.0, d0[0] + 1.0), y=(d0[1] - 1.0, d0[1] + 1.0), psi=(chi - math.pi / 4, chi + math.pi / 4)
-    )
+    return InitialStateRanges(x=(d0[0] - 1.0, d0[0] + 1.0), y=(d0[1] - 1.0, d0[1] + 1.0), psi=(chi - heading, chi + heading))

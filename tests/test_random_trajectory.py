@@ -96,6 +96,22 @@ def test_the_curvature_law_draws_tight_circles_as_often_as_wide_ones():
     assert RANDOM_RADIUS_LAWS[0] == RemusTrackingEnv.random_radius_law == "uniform"
 
 
+def test_the_start_heading_range_about_the_reference_is_an_option():
+    def offsets(env):
+        out = []
+        for seed in range(200):
+            env.reset(seed=seed)
+            d0, d1 = env.reference(0.0), env.reference(env.Ts)
+            chi = math.atan2(d1[1] - d0[1], d1[0] - d0[0])
+            out.append(abs(math.remainder(env.state[2] - chi, 2 * math.pi)))
+        return np.degrees(out)
+
+    default = offsets(RemusTrackingEnv("random", observation="tracking"))
+    wide = offsets(RemusTrackingEnv("random", observation="tracking", random_start_heading=math.pi / 2))
+    assert default.max() <= 45.0 + 1e-9 and default.max() > 40.0
+    assert wide.max() <= 90.0 + 1e-9 and wide.max() > 85.0 and np.mean(wide > 45.0) == pytest.approx(0.5, abs=0.1)
+
+
 @pytest.mark.parametrize(
     ("reference", "speed", "radius"),
     [
@@ -180,6 +196,10 @@ def test_families_can_be_chosen_and_an_env_with_a_drawn_reference_pickles():
         ({"random_min_radius": "8"}, "random_min_radius"),
         ({"random_radius_law": "log"}, "random_radius_law"),
         ({"random_radius_law": None}, "random_radius_law"),
+        ({"random_start_heading": 0.0}, "random_start_heading"),
+        ({"random_start_heading": 4.0}, "random_start_heading"),
+        ({"random_start_heading": True}, "random_start_heading"),
+        ({"random_start_heading": float("nan")}, "random_start_heading"),
         ({"observation": "paper"}, "observation='tracking'"),
     ],
 )
