@@ -186,7 +186,16 @@
 # - ...-pre1e-3-general: RT1's chosen configuration on the random references, one seed: 2.02, 4.30 (best -268.7 and
 #   -807.5 at 140); ...-pre1e-3-general-radius6.5 the same down to 6.5 m: 2.26, 6.42 at 100-150 (best -251.6 and
 #   -793.1 at 150, still improving), carried on to 300 episodes (resumed at 150): 1.14, 1.19 over 250-300 (best -189.0 at 250, -611.1 at 270), not
-#   published: its best on the random references (episode 300) is -3 765.0 on RT2.
+#   published: its best on the random references (episode 300) is -3 765.0 on RT2. Its RT2 losses are at the starts
+#   more than 45 deg off the sine's direction (RT2's paper starts reach 77.5 deg; the random references' pi/4): those
+#   seven average -10 161.6 (LOS-PID -1 347.9), the other thirteen -319.9 (LOS-PID -302.6).
+# - ...-general-radius6.5-curvature: the same with the circles' and spirals' radii curvature-uniform (the env's
+#   random_radius_law, ours: 25 % of the circles below 8 m, against 8 %): 1.82, 1.26 at 100-150, 1.08, 1.12 at
+#   250-300 (best -189.4 at 250, -677.7 at 290), random references -171.6: the closest generalist, one seed.
+#   Published as trained_agents/mpqdpg/RemusTracking-Random-v0_2 (episode 130, its best on the random references).
+# - ...-curvature-heading90: the same with starts within 90 deg of the reference's direction (random_start_heading,
+#   ours), to cover RT2's: 1.80, 1.29 at 100-150, 1.28, 1.27 at 250-300; RT2 still swings (-7 645.2 at 230, one
+#   start at 59.6 deg costs -123 644 at 250). Not kept.
 name: tracking
 episodes: 150
 seeds: [0, 1]
@@ -298,7 +307,7 @@ variants:
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-general:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5}, trajectories: [Random], seeds: [0], eval_trajectories: [RT1, RT2]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-general-radius6.5:
-    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5, random_min_radius: 6.5}, trajectories: [Random], seeds: [0, 1], episodes: 300, eval_trajectories: [RT1, RT2]}
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5, random_min_radius: 6.5}, trajectories: [Random], seeds: [0], episodes: 300, eval_trajectories: [RT1, RT2]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-general-radius6.5-curvature:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5, random_min_radius: 6.5, random_radius_law: curvature}, trajectories: [Random], seeds: [0], episodes: 300, eval_trajectories: [RT1, RT2]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-general-radius6.5-curvature-heading90:
