@@ -158,10 +158,12 @@ def test_callbacks_with_plain_sb3_ddpg(tmp_path):
 # ---------------------------------------------------------------- the tracking formulation's config
 
 
-#: experiments/tracking.yml's chosen variants, which zoo_configs/mpqdpg_tracking.yml holds for RT1 and RT2
+#: experiments/tracking.yml's chosen variants, which zoo_configs/mpqdpg_tracking.yml holds for RT1, RT2 and the
+#: random references
 CHOSEN = {
     "RemusTracking-RT1-v0": "mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3",
     "RemusTracking-RT2-v0": "mpqdpg-n2-avg5e-5-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror-utd2",
+    "RemusTracking-Random-v0": "mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-general-radius6.5-curvature",
 }
 
 
@@ -185,7 +187,6 @@ def test_the_general_tracking_config_is_the_paper_config_on_the_tracking_env():
     assert tracking.pop("actor_averaging") == 1e-4  # ours: experiments/tracking.yml's avg1e-4, the generalist's
     paper.pop("n_timesteps")
     assert tracking == paper
-    assert block("mpqdpg_tracking.yml", "RemusTracking-Random-v0") == block("mpqdpg_tracking.yml", "RemusTracking-v0")
 
 
 def test_zoo_train_and_enjoy_use_the_configs_env_kwargs(tmp_path):

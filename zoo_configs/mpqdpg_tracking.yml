@@ -10,8 +10,11 @@
 # (docs/mpqdpg.md). RT2: avg5e-5-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror-utd2, the same replaying each
 # transition as its mirror image with probability 0.5 (the sine turns both ways; RT1's spiral one way, where the
 # mirror cost precision) and taking two gradient steps per env step (docs/results/tracking.md).
-# RemusTracking-v0 and the random references: the earlier configuration, avg1e-4 (the paper's hyper-parameters with
-# the weight average), with which the generalist (trained_agents/mpqdpg/RemusTracking-Random-v0_1) was trained.
+# The random references (the generalist, which never sees RT1 or RT2): RT1's block on references down to 6.5 m with
+# their radii drawn curvature-uniform, 300 episodes (...-pre1e-3-general-radius6.5-curvature, the closest generalist;
+# trained_agents/mpqdpg/RemusTracking-Random-v0_2 is its episode 130).
+# RemusTracking-v0: the earlier configuration, avg1e-4 (the paper's hyper-parameters with the weight average), with
+# which the first generalist (trained_agents/mpqdpg/RemusTracking-Random-v0_1) was trained.
 RemusTracking-RT1-v0: &chosen
   env_kwargs:
     observation: 'tracking'
@@ -50,6 +53,16 @@ RemusTracking-RT2-v0:
   gradient_steps: 2                 # two updates per env step (1.8x the wall time)
   actor_averaging: !!float 5e-5     # half the rate at twice the updates: the same ~10-episode average
 
+RemusTracking-Random-v0:
+  <<: *chosen
+  env_kwargs:
+    observation: 'tracking'
+    reward: 'log'
+    precision_scale: 0.5
+    random_min_radius: 6.5          # ours: curves down to 6.5 m (the vehicle turns in 6.05 m)
+    random_radius_law: 'curvature'  # ours: 1 / R uniform, tight curves as often as wide ones
+  n_timesteps: !!float 3e5          # 300 episodes
+
 RemusTracking-v0: &remus
   env_kwargs:
     observation: 'tracking'
@@ -79,4 +92,3 @@ RemusTracking-v0: &remus
     - sb3_mpqdpg.callbacks.TrackingEvalCallback:
         eval_freq: 10000
 
-RemusTracking-Random-v0: *remus
