@@ -178,7 +178,7 @@
 #   single RT1 evaluation of any run, -186.9 at 150.
 # - ddpg-precision0.5-mirror-utd2: DDPG on RT2 with RT2's two data-side levers (the mirror, two updates a step), for a
 #   comparison of equally screened algorithms on RT2: 1.13 (seed 0; -78 004.0 at 130), 0.73 (seed 1, past NMPC's mean;
-#   -433.2 at 150); seed 2 not learned by episode 50 (-482 917.5) when stopped (resumable). MPQ-DPG's utd2 0.83, 0.86, 0.70.
+#   -433.2 at 150); seed 2 tracking from episode 90, stopped at 130 (resumable): 1.24 over 100-130 (-511.5 at 130). MPQ-DPG's utd2 0.83, 0.86, 0.70.
 # The generalist, mpqdpg-n2-avg1e-4-general: avg1e-4 trained on RemusTracking-Random-v0 (a new reference
 # at every reset: circles, spirals, sines, lines; docs/environment.md), evaluated on random references
 # (eval.csv) and on RT1 and RT2, which it never trains on (eval_RT1.csv, eval_RT2.csv).
