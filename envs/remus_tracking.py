@@ -27,6 +27,7 @@ from envs.trajectories import (
     PAPER_TASKS,
     RANDOM_FAMILIES,
     RANDOM_MIN_RADIUS,
+    RANDOM_RADIUS_LAW,
     RANDOM_START_HEADING,
     InitialStateRanges,
     TrackingTask,
@@ -211,7 +212,7 @@ class RemusTrackingEnv(gym.Env):
     integral_time: float | None = None
     random_families: tuple[str, ...] = RANDOM_FAMILIES
     random_min_radius: float = RANDOM_MIN_RADIUS
-    random_radius_law: str = "uniform"
+    random_radius_law: str = RANDOM_RADIUS_LAW
     random_start_heading: float = RANDOM_START_HEADING
     thrust_map: str = "linear"
     action_repeat: int = 1
@@ -254,7 +255,7 @@ class RemusTrackingEnv(gym.Env):
         integral_time: float | None = None,
         random_families: tuple[str, ...] | list[str] = RANDOM_FAMILIES,
         random_min_radius: float = RANDOM_MIN_RADIUS,
-        random_radius_law: str = "uniform",
+        random_radius_law: str = RANDOM_RADIUS_LAW,
         random_start_heading: float = RANDOM_START_HEADING,
         current: OceanCurrent | Mapping[str, Any] | float | None = None,
         coefficient_uncertainty: float = 0.0,

@@ -105,6 +105,8 @@ RANDOM_START_HEADING = math.pi / 4
 #: How the circles' and spirals' radii are drawn in [min_radius, RANDOM_MAX_RADIUS]: ``"uniform"`` (the default) or
 #: ``"curvature"`` (ours: 1 / R uniform, so tight curves come as often as wide ones).
 RANDOM_RADIUS_LAWS = ("uniform", "curvature")
+#: The default of :data:`RANDOM_RADIUS_LAWS`.
+RANDOM_RADIUS_LAW = RANDOM_RADIUS_LAWS[0]
 
 
 @dataclass(frozen=True)
@@ -187,7 +189,7 @@ def draw_reference(
     duration: float,
     families: tuple[str, ...] = RANDOM_FAMILIES,
     min_radius: float = RANDOM_MIN_RADIUS,
-    radius_law: str = "uniform",
+    radius_law: str = RANDOM_RADIUS_LAW,
 ) -> RandomReference:
     """Draw a feasible reference for an episode of ``duration`` seconds (ours).
 
