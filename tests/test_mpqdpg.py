@@ -524,6 +524,10 @@ def test_action_bounding_survives_save_and_load(tmp_path):
         ({"preactivation_penalty": True}, "preactivation_penalty"),
         ({"n_actors": 0}, "n_actors"),
         ({"n_critics": 1}, "n_critics"),
+        ({"n_actors": True}, "n_actors"),  # a bool is not a count, though Python takes True for 1
+        ({"n_critics": 2.0}, "n_critics"),
+        ({"batch_size": True}, "batch_size"),
+        ({"actor_averaging": True}, "actor_averaging"),
         ({"critic_selection": "worst"}, "critic_selection"),
         ({"action_noise": "gaussian"}, "action_noise"),
         ({"policy_kwargs": {"critic_layer_norm": "yes"}}, "critic_layer_norm"),

@@ -15,19 +15,14 @@ from typing import Any
 import numpy as np
 from stable_baselines3.common.noise import ActionNoise
 
+from sb3_mpqdpg.common.validation import is_finite_number, is_number, is_whole_number
+
 
 def noise_sigma(noise_std: Any, n_actions: int) -> np.ndarray:
     """``noise_std`` as one scale per action channel: a number (every channel) or a sequence of ``n_actions``
     numbers >= 0 (ours: e.g. ``[0.08, 0.32]`` explores the thrust with a quarter of the rudder's noise)."""
     values = np.atleast_1d(np.asarray(noise_std, dtype=object))
-    if (
-        values.ndim != 1
-        or len(values) not in (1, n_actions)
-        or not all(
-            isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, bool) and np.isfinite(v) and v >= 0
-            for v in values
-        )
-    ):
+    if values.ndim != 1 or len(values) not in (1, n_actions) or not all(is_finite_number(v) and v >= 0 for v in values):
         raise ValueError(f"noise_std must be a number >= 0 or a list of {n_actions} (one per action), got {noise_std!r}")
     return np.asarray(values, dtype=float) * np.ones(n_actions)
 
@@ -57,11 +52,11 @@ class AnnealedActionNoise(ActionNoise):
         if not isinstance(base, ActionNoise):
             raise ValueError(f"base must be an SB3 ActionNoise, got {base!r}")
         for name, value in (("start", start), ("end", end)):  # 5e4 from YAML is a float: whole numbers pass
-            if isinstance(value, bool) or not isinstance(value, (int, float, np.integer)) or value < 0 or value != int(value):
+            if not is_whole_number(value):
                 raise ValueError(f"noise_anneal's {name} must be a whole number >= 0 (samples), got {value!r}")
         if end < start:
             raise ValueError(f"noise_anneal's end must be >= its start, got start={start}, end={end}")
-        if isinstance(final_scale, bool) or not isinstance(final_scale, (int, float)) or not 0.0 <= final_scale <= 1.0:
+        if not (is_number(final_scale) and 0.0 <= final_scale <= 1.0):
             raise ValueError(f"noise_anneal's final_scale must be a number in [0, 1], got {final_scale!r}")
         self.base, self.start, self.end, self.final_scale = base, int(start), int(end), float(final_scale)
         self.samples = 0

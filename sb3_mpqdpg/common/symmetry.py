@@ -27,6 +27,8 @@ from stable_baselines3.common.buffers import ReplayBuffer
 from stable_baselines3.common.type_aliases import ReplayBufferSamples
 from stable_baselines3.common.vec_env import VecEnv, VecNormalize
 
+from sb3_mpqdpg.common.validation import is_number
+
 
 def _signs(name: str, signs: Any, space: spaces.Space) -> np.ndarray:
     values = np.asarray(signs, dtype=np.float32)
@@ -38,8 +40,7 @@ def _signs(name: str, signs: Any, space: spaces.Space) -> np.ndarray:
 
 def check_mirror_probability(mirror_probability: Any) -> float:
     """``mirror_probability`` as a float if it is a probability in [0, 1], else a ValueError naming it."""
-    number = isinstance(mirror_probability, (int, float)) and not isinstance(mirror_probability, bool)
-    if not (number and 0 <= mirror_probability <= 1):
+    if not (is_number(mirror_probability) and 0 <= mirror_probability <= 1):
         raise ValueError(f"mirror_probability must be a probability in [0, 1], got {mirror_probability!r}")
     return float(mirror_probability)
 

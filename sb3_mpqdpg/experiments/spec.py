@@ -68,6 +68,7 @@ from typing import Any
 import yaml
 
 from sb3_mpqdpg.algorithms import ALGORITHM_NAMES
+from sb3_mpqdpg.common.validation import is_count
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 ALGOS = ALGORITHM_NAMES
@@ -182,7 +183,7 @@ class Spec:
     def upto(self, episodes: int) -> Spec:
         """This spec read to at most ``episodes`` a row (``report --episodes``): every row's budget capped,
         so the report reads each run to there, as a spec of that length would."""
-        if not _is_count(episodes, 1):
+        if not is_count(episodes, 1):
             raise ValueError(f"episodes must be an integer >= 1, got {episodes!r}")
 
         def cap(value):
@@ -200,11 +201,6 @@ class Spec:
         if Path(conf).exists():
             return str(Path(conf).resolve())
         raise ValueError(f"spec {self.name!r}: no zoo config {conf!r}")
-
-
-def _is_count(value: Any, minimum: int) -> bool:
-    """An integer (YAML ``true`` is not one) of at least ``minimum``."""
-    return isinstance(value, int) and not isinstance(value, bool) and value >= minimum
 
 
 def _read(path: Path, chain: list[Path]) -> dict[str, Any]:
@@ -247,13 +243,13 @@ def load_spec(path: str | Path) -> Spec:  # noqa: C901 (one check per key, each 
         raise ValueError(f"spec {path}: unknown keys {sorted(unknown)}")
     spec = Spec(path=path, **raw)
     for key in ("episodes", "checkpoint_every", "eval_every", "eval_episodes"):
-        if not _is_count(getattr(spec, key), 1):
+        if not is_count(getattr(spec, key), 1):
             raise ValueError(f"spec {path}: {key} must be an integer >= 1")
-    if not (isinstance(spec.report_episodes, list) and all(_is_count(e, 1) for e in spec.report_episodes)):
+    if not (isinstance(spec.report_episodes, list) and all(is_count(e, 1) for e in spec.report_episodes)):
         raise ValueError(f"spec {path}: report_episodes must be a list of integers >= 1, got {spec.report_episodes!r}")
-    if spec.eval_seed is not None and not _is_count(spec.eval_seed, 0):
+    if spec.eval_seed is not None and not is_count(spec.eval_seed, 0):
         raise ValueError(f"spec {path}: eval_seed must be an integer >= 0 or null, got {spec.eval_seed!r}")
-    if not _is_count(spec.snapshot_every, 0):
+    if not is_count(spec.snapshot_every, 0):
         raise ValueError(f"spec {path}: snapshot_every must be an integer >= 0 (0: no snapshots)")
     for t in spec.trajectories:
         if t not in TRAJECTORIES:
@@ -285,10 +281,10 @@ def load_spec(path: str | Path) -> Spec:  # noqa: C901 (one check per key, each 
         spec._conf(v["conf"])
         episodes = v.get("episodes", spec.episodes)
         budgets = episodes.items() if isinstance(episodes, dict) else [(None, episodes)]
-        if not budgets or any((t is not None and t not in TRAJECTORIES) or not _is_count(e, 1) for t, e in budgets):
+        if not budgets or any((t is not None and t not in TRAJECTORIES) or not is_count(e, 1) for t, e in budgets):
             raise ValueError(f"spec {path}: variant {name!r}: episodes must be an integer >= 1 or a mapping of "
                              f"trajectories to such integers, got {episodes!r}")  # fmt: skip
-        if not _is_count(v.get("critic_warmup", 0), 0):
+        if not is_count(v.get("critic_warmup", 0), 0):
             raise ValueError(f"spec {path}: variant {name!r}: critic_warmup must be an integer >= 0 (env steps), "
                              f"got {v['critic_warmup']!r}")  # fmt: skip
         scale = v.get("reward_scale", 1.0)
@@ -308,7 +304,7 @@ def _check_extra_seeds(spec: Spec, path: Path) -> None:
     for row, seeds in spec.extra_seeds.items():
         if row not in rows:
             raise ValueError(f"spec {path}: extra_seeds names {row!r}, not one of the spec's rows {sorted(rows)}")
-        if not (isinstance(seeds, list) and seeds and all(_is_count(k, 0) for k in seeds)):
+        if not (isinstance(seeds, list) and seeds and all(is_count(k, 0) for k in seeds)):
             raise ValueError(f"spec {path}: extra_seeds[{row!r}] must be a list of integer seeds >= 0, got {seeds!r}")
         twice = sorted({k for k in seeds if k in rows[row] or seeds.count(k) > 1})
         if twice:

@@ -17,6 +17,7 @@ from torch.nn import functional as F
 
 from sb3_mpqdpg.common.denormals import flush_denormals
 from sb3_mpqdpg.common.noise import noise_sigma
+from sb3_mpqdpg.common.validation import is_count
 from sb3_mpqdpg.mpqdpg.policies import (
     ActorEnsemble,
     CriticEnsemble,
@@ -180,7 +181,7 @@ class MPQDPG(OffPolicyAlgorithm):
         check_target_tau(target_tau)
         check_preactivation_penalty(preactivation_penalty)
         for name, value in (("batch_size", batch_size), ("buffer_size", buffer_size)):
-            if not (isinstance(value, (int, np.integer)) and not isinstance(value, bool) and value >= 1):
+            if not is_count(value, 1):
                 raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
         if critic_selection not in CRITIC_SELECTIONS:
             raise ValueError(f"critic_selection must be one of {CRITIC_SELECTIONS}, got {critic_selection!r}")

@@ -15,7 +15,6 @@ import itertools
 import math
 from typing import Any
 
-import numpy as np
 import torch as th
 from gymnasium import spaces
 from stable_baselines3.common.policies import BasePolicy
@@ -24,6 +23,8 @@ from stable_baselines3.common.torch_layers import BaseFeaturesExtractor, Flatten
 from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
 from torch import nn
 from torch.nn import functional as F
+
+from sb3_mpqdpg.common.validation import is_count, is_finite_number, is_number
 
 #: Appendix B: final-layer weights and biases drawn from U(-3e-3, 3e-3).
 FINAL_LAYER_INIT = 3e-3
@@ -71,7 +72,7 @@ def check_rate(name: str, value: Any) -> float | None:
     """``value`` as a float if it is None (off) or a rate in (0, 1], else a ValueError naming ``name``."""
     if value is None:
         return None
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 < value <= 1:
+    if not (is_number(value) and 0 < value <= 1):
         raise ValueError(f"{name} must be None (off) or a rate in (0, 1], got {value!r}")
     return float(value)
 
@@ -88,17 +89,16 @@ def check_preactivation_penalty(preactivation_penalty: Any) -> float | None:
     """``preactivation_penalty`` as a float if it is None (off) or a finite weight > 0, else a ValueError naming it."""
     if preactivation_penalty is None:
         return None
-    if (isinstance(preactivation_penalty, bool) or not isinstance(preactivation_penalty, (int, float))
-            or not 0 < preactivation_penalty < math.inf):  # fmt: skip
+    if not (is_finite_number(preactivation_penalty) and preactivation_penalty > 0):
         raise ValueError(f"preactivation_penalty must be None (off) or a finite weight > 0, got {preactivation_penalty!r}")
     return float(preactivation_penalty)
 
 
 def check_ensemble_sizes(n_actors: Any, n_critics: Any) -> tuple[int, int]:
     """``n_actors >= 1`` and ``n_critics >= 2`` (the MPQ target averages the other critics), as ints."""
-    if not (isinstance(n_actors, (int, np.integer)) and n_actors >= 1):
+    if not is_count(n_actors, 1):
         raise ValueError(f"n_actors must be an integer >= 1, got {n_actors!r}")
-    if not (isinstance(n_critics, (int, np.integer)) and n_critics >= 2):
+    if not is_count(n_critics, 2):
         raise ValueError(f"n_critics must be an integer >= 2 (the MPQ target averages the other critics), got {n_critics!r}")
     return int(n_actors), int(n_critics)
 
