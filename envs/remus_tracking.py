@@ -66,6 +66,10 @@ INTEGRAL_SCALE = 1.0
 #: ``trajectory="random"``: the normalisation box the paper's observation would need (it is refused there),
 #: kept for rendering and for :meth:`RemusTrackingEnv.normalize_observation`: 2 m/s for 100 s from the origin.
 RANDOM_POSITION_BOUNDS = ((-250.0, 250.0), (-250.0, 250.0))
+#: ``trajectory="random"``: the env options that say which reference and start ``reset(seed=S)`` draws (ours). Two
+#: controllers are compared on the same references only with the same ones (``python -m sb3_mpqdpg.evaluate`` gives
+#: the classical controllers a saved agent's).
+RANDOM_REFERENCE_OPTIONS = ("random_families", "random_min_radius", "random_radius_law", "random_start_heading")
 
 
 def step_periods(info: dict[str, Any]) -> tuple[dict[str, Any], ...] | list[dict[str, Any]]:
@@ -857,3 +861,14 @@ class RemusTrackingEnv(gym.Env):
 
             plt.close(self._fig)
         self._fig = None
+
+
+def random_reference_options(env_kwargs: Mapping[str, Any]) -> dict[str, Any]:
+    """The :data:`RANDOM_REFERENCE_OPTIONS` of ``env_kwargs``, the env's defaults for those it does not set
+    (``random_families`` as a tuple), so that two sets of options compare equal when they draw the same references."""
+    import inspect
+
+    parameters = inspect.signature(RemusTrackingEnv.__init__).parameters
+    options = {name: env_kwargs.get(name, parameters[name].default) for name in RANDOM_REFERENCE_OPTIONS}
+    options["random_families"] = tuple(options["random_families"])
+    return options

@@ -15,7 +15,9 @@ sensor noise, actuator limits: the same starts, the controllers keep the nominal
 A saved model runs on the env options it was trained with (its observation and training reward, e.g. the
 tracking formulation; not the disturbances of a robust agent's training: the scenario sets those), read from
 beside it: ``<folder>/<env>/args.yml`` (rl_zoo3's and ``trained_agents/``'s layout) or ``config.json`` (an
-experiment run's folder); the classical controllers run on the plain env.
+experiment run's folder); the classical controllers run on the plain env. On ``RemusTracking-Random-v0`` every
+controller draws the references and starts the saved agents were trained on (their ``random_*`` options, which
+must agree), so episode i is the same reference for all.
 Every total is eq. (15)'s, whatever the agent learned from, so all rows compare like with like.
 
 Prints, per controller: total reward (mean, std, best), RMS and max tracking error, control effort
@@ -41,6 +43,7 @@ import numpy as np
 
 import sb3_mpqdpg  # noqa: F401  (registers the env ids)
 from envs.disturbances import without_disturbances
+from envs.remus_tracking import random_reference_options
 from envs.scenarios import SCENARIOS, scenario_kwargs
 from envs.trajectories import PAPER_FIXED_START
 from sb3_mpqdpg.algorithms import ALGORITHM_NAMES, algorithm_class
@@ -155,13 +158,36 @@ def parse_start(text: str | None) -> dict | None:
     return {"eta": values[:3], "phi": values[3:]}
 
 
+def shared_reference_options(entries: list[str], env_id: str) -> dict[str, Any]:
+    """On an env id with random references (``RemusTracking-Random-v0``): the options that say which reference
+    and start each seed draws (:data:`envs.remus_tracking.RANDOM_REFERENCE_OPTIONS`) of the saved models among
+    ``entries``, for every entry, so the classical controllers track the references the agents do (none: the env's
+    defaults). A ValueError if two saved models were trained on different ones. Other env ids: none."""
+    if gym.spec(env_id).kwargs.get("trajectory") != "random":
+        return {}
+    found: dict[str, dict[str, Any]] = {}
+    for entry in entries:
+        if split_label(entry)[1] not in CONTROLLERS:
+            found[entry_name(entry)] = random_reference_options(env_kwargs_of(entry))
+    distinct: list[dict[str, Any]] = []
+    for options in found.values():
+        if options not in distinct:
+            distinct.append(options)
+    if len(distinct) > 1:
+        raise ValueError(f"the saved models were trained on different random references ({found}): on {env_id} their "
+                         f"seeds draw different references and starts; evaluate them one at a time")  # fmt: skip
+    return distinct[0] if distinct else {}
+
+
 def run_controllers(entries: list[str], env_id: str, starts: list[tuple[int | None, dict | None]],
                     env_kwargs: dict[str, Any] | None = None) -> dict[str, list[EpisodeRecord]]:  # fmt: skip
     """Every CONTROLLER entry's episodes from ``starts``, each on ``env_id`` with its own saved options and
-    ``env_kwargs`` (a scenario's, a control period) on top, keyed by its name."""
+    ``env_kwargs`` (a scenario's, a control period) on top, keyed by its name. On the random references every
+    entry draws the saved models' references (:func:`shared_reference_options`)."""
     results: dict[str, list[EpisodeRecord]] = {}
+    references = shared_reference_options(entries, env_id)
     for entry in entries:
-        env = gym.make(env_id, **{**env_kwargs_of(entry), **(env_kwargs or {})})
+        env = gym.make(env_id, **{**env_kwargs_of(entry), **references, **(env_kwargs or {})})
         name, controller = build(entry, env)
         if name in results:
             raise ValueError(f"two controllers are named {name!r}: give one a label, LABEL=path.zip")

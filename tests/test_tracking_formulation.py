@@ -308,6 +308,44 @@ def test_evaluate_runs_a_saved_agent_on_its_own_env_options_beside_controllers_o
         evaluate([zip_path], "RemusTracking-RT1-v0", 1, 0, out=None)
 
 
+def _saved_random_agent(folder, **reference_options):
+    """A small MPQ-DPG model saved in trained_agents/'s layout, with its env options (the tracking formulation and
+    ``reference_options``) in args.yml."""
+    import yaml
+
+    from sb3_mpqdpg import MPQDPG
+
+    env_kwargs = {"observation": "tracking", "reward": "log", **reference_options}
+    model = MPQDPG("MlpPolicy", RemusTrackingEnv("random", episode_steps=50, **env_kwargs), policy_kwargs={"net_arch": [8]},
+                   seed=0, device="cpu")  # fmt: skip
+    (folder / "RemusTracking-Random-v0").mkdir(parents=True)
+    model.save(folder / "RemusTracking-Random-v0.zip")
+    (folder / "RemusTracking-Random-v0" / "args.yml").write_text(yaml.safe_dump({"env_kwargs": env_kwargs}))
+    return str(folder / "RemusTracking-Random-v0.zip")
+
+
+def test_evaluate_on_random_references_gives_every_controller_the_agents_references(tmp_path):
+    import gymnasium as gym
+
+    from sb3_mpqdpg.evaluate import evaluate
+
+    curvature = {"random_min_radius": 6.5, "random_radius_law": "curvature", "random_start_heading": 1.0}
+    agent_zip = _saved_random_agent(tmp_path / "a", **curvature)
+    results = evaluate([f"agent={agent_zip}", "los-pid"], "RemusTracking-Random-v0", 4, 0, out=None)
+    plain = gym.make("RemusTracking-Random-v0").unwrapped
+    differs = 0
+    for i, (agent, los_pid) in enumerate(zip(results["agent"], results["los-pid"], strict=True)):
+        np.testing.assert_array_equal(agent.reference, los_pid.reference)
+        np.testing.assert_array_equal(agent.state[0], los_pid.state[0])
+        plain.reset(seed=i)
+        differs += not np.allclose(plain.reference_position(50.0), agent.reference[500])
+    assert differs >= 1  # the plain env draws other references from the same seeds: the options did reach LOS-PID
+    other = _saved_random_agent(tmp_path / "b")  # the env's defaults: other references
+    with pytest.raises(ValueError, match="different random references"):
+        evaluate([agent_zip, f"other={other}"], "RemusTracking-Random-v0", 1, 0, out=None)
+    evaluate([agent_zip, f"other={other}"], "RemusTracking-RT1-v0", 1, 0, out=None)  # RT1: one reference for all
+
+
 def test_fine_and_integral_channels_by_hand():
     env = RemusTrackingEnv("RT1", observation="tracking", lookahead=(1,), fine_scale=0.5, integral_time=2.0)
     assert env.observation_space.shape == (2 * 2 + 7 + 2 + 2,)
