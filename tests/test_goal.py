@@ -111,3 +111,9 @@ def test_a_generalist_is_judged_on_each_trajectory_against_that_trajectorys_cont
     assert (rt2.run, rt2.trajectory, rt2.los_pid, rt2.met) == ("Random/g/seed_0 on RT2", "RT2", -600.0, True)
     text = goal_report(spec, out, tmp_path / "figures", controllers=controllers)
     assert "| Random/g/seed_0 on RT1 | 150 | -250.0 (6) | 1.25 | no |" in text
+    # references of its own (tighter curves): the default references' controllers are not its baseline there
+    spec.variants["g"]["env_kwargs"] = {"random_radius_law": "curvature"}
+    own, rt1, _ = goal_rows(spec, out, (100, 150), controllers)
+    assert (own.los_pid, own.ratio, own.met, own.median) == (None, None, False, -40.0)
+    assert (rt1.los_pid, rt1.ratio) == (-200.0, 1.25)  # RT1 is RT1 whatever it trained on
+    assert "| Random/g/seed_0 | 150 | -40.0 (6) | - | - | - |" in goal_report(spec, out, controllers=controllers)

@@ -49,17 +49,17 @@ class GoalRow:
     best: float
     best_episode: int
     last: float
-    los_pid: float
+    los_pid: float | None  # None: no controllers' table on the run's references (random references of its own)
     nmpc: float | None
 
     @property
     def ratio(self) -> float | None:
         """The window's median cost over LOS-PID's mean cost (below 1: better than LOS-PID)."""
-        return None if self.median is None else self.median / self.los_pid
+        return None if self.median is None or self.los_pid is None else self.median / self.los_pid
 
     @property
     def met(self) -> bool:
-        return self.median is not None and self.median > self.los_pid
+        return self.median is not None and self.los_pid is not None and self.median > self.los_pid
 
     @property
     def beats_nmpc(self) -> bool:
@@ -70,10 +70,13 @@ def goal_rows(spec: Spec, out: Path, window: tuple[int, int] = GOAL_WINDOW,
               controllers: str | Path = CONTROLLERS_FOLDER) -> list[GoalRow]:  # fmt: skip
     """One :class:`GoalRow` per run of ``spec`` with at least one evaluation, one more, named
     ``<run> (live actors)``, for a run with ``actor_averaging`` that evaluated its live actors too, and one
-    named ``<run> on <trajectory>`` for each of its ``eval_trajectories`` (against that trajectory's controllers)."""
+    named ``<run> on <trajectory>`` for each of its ``eval_trajectories`` (against that trajectory's controllers).
+    The controllers' table of the random references is of the env's default ones: a run that draws others
+    (``random_min_radius``, ``random_radius_law``, ...) has no controllers' means on its own trajectory (None)."""
     means = {t: controller_means(t, controllers) for t in _trajectories(spec)}
     rows = []
     for cfg in spec.runs():
+        own_means = means if _default_references(cfg) else {**means, "Random": {}}
         curves = [
             (cfg.name, cfg.trajectory, read_run_eval(cfg, Path(out))),
             (f"{cfg.name} (live actors)", cfg.trajectory, read_run_eval(cfg, Path(out), name=LIVE_EVAL_FILE)),
@@ -88,8 +91,17 @@ def goal_rows(spec: Spec, out: Path, window: tuple[int, int] = GOAL_WINDOW,
             rows.append(GoalRow(name, trajectory, int(episodes[-1]),
                                 float(np.median(rewards[inside])) if inside.any() else None, int(inside.sum()),
                                 float(rewards[best]), int(episodes[best]), float(rewards[-1]),
-                                means[trajectory]["los-pid"], means[trajectory].get("nmpc")))  # fmt: skip
+                                own_means[trajectory].get("los-pid"), own_means[trajectory].get("nmpc")))  # fmt: skip
     return rows
+
+
+def _default_references(cfg) -> bool:
+    """Whether the run's random references (if it draws any) are the env's default ones, those of
+    ``controllers_Random/summary.csv``."""
+    from envs.remus_tracking import random_reference_options
+    from sb3_mpqdpg.experiments.training import run_env_kwargs
+
+    return random_reference_options(run_env_kwargs(cfg)) == random_reference_options({})
 
 
 def _trajectories(spec: Spec) -> list[str]:
@@ -106,7 +118,7 @@ def goal_table(rows: list[GoalRow], window: tuple[int, int] = GOAL_WINDOW) -> st
     lines = [f"| run | evaluated to | median {lo}-{hi} (n) | x LOS-PID | goal | beats NMPC | best (episode) | last |",
              "|---|---|---|---|---|---|---|---|"]  # fmt: skip
     for r in rows:
-        goal = "-" if r.median is None else ("yes" if r.met else "no")
+        goal = "-" if r.ratio is None else ("yes" if r.met else "no")
         nmpc = "-" if r.median is None or r.nmpc is None else ("yes" if r.beats_nmpc else "no")
         lines.append(f"| {r.run} | {r.episodes} | {_number(r.median)} ({r.in_window}) | {_number(r.ratio, 2)} | {goal} | "
                      f"{nmpc} | {_number(r.best)} ({r.best_episode}) | {_number(r.last)} |")  # fmt: skip
@@ -143,7 +155,8 @@ def goal_figure(spec: Spec, out: Path, path: Path, controllers: str | Path = CON
         for name, color in (("los-pid", "k"), ("nmpc", "0.5")):
             mean = controller_means(trajectory, controllers).get(name)
             if mean is not None:
-                ax.axhline(-mean, color=color, lw=1.5, ls="--", label=f"{name} mean {mean:.1f}")
+                which = " (the default random references)" if trajectory == "Random" else ""
+                ax.axhline(-mean, color=color, lw=1.5, ls="--", label=f"{name} mean {mean:.1f}{which}")
         ax.axvspan(*window, color="0.9", zorder=0, label=f"goal window {window[0]}-{window[1]}")
         ax.set_yscale("log")
         ax.set_xlabel("training episodes")
