@@ -197,12 +197,15 @@
 #   250-300 (best -189.4 at 250, -677.7 at 290), random references -171.6: the closest generalist, one seed.
 #   Published as trained_agents/mpqdpg/RemusTracking-Random-v0_2 (episode 130, its best on the random references).
 #   Seed 1: 33.77, 2.49 at 100-150 (RT1 lost the path on some starts over episodes 120-160), 1.11, 3.11 at 250-300
-#   (RT2 swings: -3 337.3 at 280); the closeness of seed 0 does not carry over to a second seed.
+#   (RT2 swings: -3 336.5 at 280); the closeness of seed 0 does not carry over to a second seed.
 # - ...-curvature-heading90: the same with starts within 90 deg of the reference's direction (random_start_heading,
 #   ours), to cover RT2's: 1.80, 1.29 at 100-150, 1.28, 1.27 at 250-300; RT2 still swings (-7 645.2 at 230, one
 #   start at 59.6 deg costs -123 644 at 250). Not kept.
 # - ...-curvature-mirror: the curvature-uniform run with each replayed transition mirrored with probability 0.5
-#   (mirror_probability, RT2's lever: references turn both ways), over 450 episodes (300, then carried on).
+#   (mirror_probability, RT2's lever: references turn both ways), over 450 episodes (seed 0: 300, then carried on).
+#   Seed 1 holds the goal over 400-450: RT1 -186.4 (LOS-PID -186.5), RT2 -549.5 (0.82x; -474.9 at 300, past NMPC);
+#   seed 0 1.08, 1.44 there (1.18, 1.03 over 250-300); seed 2 1.08, 1.33 over 250-300. RT2 closer than without the
+#   mirror on each seed over 250-300: the zoo config's random references' block (zoo_configs/mpqdpg_tracking.yml).
 name: tracking
 episodes: 150
 seeds: [0, 1]
@@ -318,6 +321,6 @@ variants:
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-general-radius6.5-curvature:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5, random_min_radius: 6.5, random_radius_law: curvature}, trajectories: [Random], seeds: [0, 1], episodes: 300, eval_trajectories: [RT1, RT2]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-general-radius6.5-curvature-mirror:
-    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001, mirror_probability: 0.5}, env_kwargs: {precision_scale: 0.5, random_min_radius: 6.5, random_radius_law: curvature}, trajectories: [Random], seeds: [0, 1], episodes: 450, eval_trajectories: [RT1, RT2]}
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001, mirror_probability: 0.5}, env_kwargs: {precision_scale: 0.5, random_min_radius: 6.5, random_radius_law: curvature}, trajectories: [Random], seeds: [0, 1, 2], episodes: 450, eval_trajectories: [RT1, RT2]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-general-radius6.5-curvature-heading90:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5, random_min_radius: 6.5, random_radius_law: curvature, random_start_heading: 1.5707963267948966}, trajectories: [Random], seeds: [0], episodes: 300, eval_trajectories: [RT1, RT2]}

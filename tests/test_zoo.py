@@ -163,7 +163,7 @@ def test_callbacks_with_plain_sb3_ddpg(tmp_path):
 CHOSEN = {
     "RemusTracking-RT1-v0": "mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3",
     "RemusTracking-RT2-v0": "mpqdpg-n2-avg5e-5-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror-utd2",
-    "RemusTracking-Random-v0": "mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-general-radius6.5-curvature",
+    "RemusTracking-Random-v0": "mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-general-radius6.5-curvature-mirror",
 }
 
 

@@ -55,13 +55,14 @@ RemusTracking-RT2-v0:
 
 RemusTracking-Random-v0:
   <<: *chosen
+  mirror_probability: 0.5           # ours: references turn both ways; RT2 held closer on every seed
   env_kwargs:
     observation: 'tracking'
     reward: 'log'
     precision_scale: 0.5
     random_min_radius: 6.5          # ours: curves down to 6.5 m (the vehicle turns in 6.05 m)
     random_radius_law: 'curvature'  # ours: 1 / R uniform, tight curves as often as wide ones
-  n_timesteps: !!float 3e5          # 300 episodes
+  n_timesteps: !!float 4.5e5        # 450 episodes
 
 RemusTracking-v0: &remus
   env_kwargs:
