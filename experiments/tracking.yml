@@ -204,7 +204,7 @@
 # - ...-curvature-mirror: the curvature-uniform run with each replayed transition mirrored with probability 0.5
 #   (mirror_probability, RT2's lever: references turn both ways), over 450 episodes (seed 0: 300, then carried on).
 #   Seed 1 holds the goal over 400-450: RT1 -186.4 (LOS-PID -186.5), RT2 -549.5 (0.82x; -474.9 at 300, past NMPC);
-#   seed 0 1.08, 1.44 there (1.18, 1.03 over 250-300); seed 2 1.08, 1.33 over 250-300. RT2 closer than without the
+#   seed 2 1.05, 0.95 there (1.08, 1.33 over 250-300); seed 0 1.08, 1.44 (1.18, 1.03 over 250-300). RT2 closer than without the
 #   mirror on each seed over 250-300: the zoo config's random references' block (zoo_configs/mpqdpg_tracking.yml).
 name: tracking
 episodes: 150
