@@ -864,11 +864,9 @@ class RemusTrackingEnv(gym.Env):
 
 
 def random_reference_options(env_kwargs: Mapping[str, Any]) -> dict[str, Any]:
-    """The :data:`RANDOM_REFERENCE_OPTIONS` of ``env_kwargs``, the env's defaults for those it does not set
-    (``random_families`` as a tuple), so that two sets of options compare equal when they draw the same references."""
-    import inspect
-
-    parameters = inspect.signature(RemusTrackingEnv.__init__).parameters
-    options = {name: env_kwargs.get(name, parameters[name].default) for name in RANDOM_REFERENCE_OPTIONS}
+    """The :data:`RANDOM_REFERENCE_OPTIONS` of ``env_kwargs``, the env's defaults (its class attributes) for those it
+    does not set (``random_families`` as a tuple), so that two sets of options compare equal when they draw the same
+    references."""
+    options = {name: env_kwargs.get(name, getattr(RemusTrackingEnv, name)) for name in RANDOM_REFERENCE_OPTIONS}
     options["random_families"] = tuple(options["random_families"])
     return options

@@ -158,17 +158,17 @@ def parse_start(text: str | None) -> dict | None:
     return {"eta": values[:3], "phi": values[3:]}
 
 
-def shared_reference_options(entries: list[str], env_id: str) -> dict[str, Any]:
+def shared_reference_options(saved: dict[str, dict[str, Any]], env_id: str) -> dict[str, Any]:
     """On an env id with random references (``RemusTracking-Random-v0``): the options that say which reference
     and start each seed draws (:data:`envs.remus_tracking.RANDOM_REFERENCE_OPTIONS`) of the saved models among
-    ``entries``, for every entry, so the classical controllers track the references the agents do (none: the env's
+    ``saved`` (each CONTROLLER entry's :func:`env_kwargs_of`), for every entry, so the classical controllers track the references the agents do (none: the env's
     defaults). A ValueError if two saved models were trained on different ones. Other env ids: none."""
     if gym.spec(env_id).kwargs.get("trajectory") != "random":
         return {}
     found: dict[str, dict[str, Any]] = {}
-    for entry in entries:
+    for entry, env_kwargs in saved.items():
         if split_label(entry)[1] not in CONTROLLERS:
-            found[entry_name(entry)] = random_reference_options(env_kwargs_of(entry))
+            found[entry_name(entry)] = random_reference_options(env_kwargs)
     distinct: list[dict[str, Any]] = []
     for options in found.values():
         if options not in distinct:
@@ -185,9 +185,10 @@ def run_controllers(entries: list[str], env_id: str, starts: list[tuple[int | No
     ``env_kwargs`` (a scenario's, a control period) on top, keyed by its name. On the random references every
     entry draws the saved models' references (:func:`shared_reference_options`)."""
     results: dict[str, list[EpisodeRecord]] = {}
-    references = shared_reference_options(entries, env_id)
+    saved = {entry: env_kwargs_of(entry) for entry in entries}
+    references = shared_reference_options(saved, env_id)
     for entry in entries:
-        env = gym.make(env_id, **{**env_kwargs_of(entry), **references, **(env_kwargs or {})})
+        env = gym.make(env_id, **{**saved[entry], **references, **(env_kwargs or {})})
         name, controller = build(entry, env)
         if name in results:
             raise ValueError(f"two controllers are named {name!r}: give one a label, LABEL=path.zip")

@@ -55,7 +55,7 @@ RemusTracking-RT2-v0:
 
 RemusTracking-Random-v0:
   <<: *chosen
-  mirror_probability: 0.5           # ours: references turn both ways; RT2 held closer on every seed
+  mirror_probability: 0.5           # ours: references turn both ways; RT2 closer on both seeds run without it
   env_kwargs:
     observation: 'tracking'
     reward: 'log'

@@ -76,7 +76,8 @@ def goal_rows(spec: Spec, out: Path, window: tuple[int, int] = GOAL_WINDOW,
     means = {t: controller_means(t, controllers) for t in _trajectories(spec)}
     rows = []
     for cfg in spec.runs():
-        own_means = means if _default_references(cfg) else {**means, "Random": {}}
+        random = "Random" in (cfg.trajectory, *cfg.eval_trajectories)
+        own_means = means if not random or _default_references(cfg) else {**means, "Random": {}}
         curves = [
             (cfg.name, cfg.trajectory, read_run_eval(cfg, Path(out))),
             (f"{cfg.name} (live actors)", cfg.trajectory, read_run_eval(cfg, Path(out), name=LIVE_EVAL_FILE)),
