@@ -88,6 +88,12 @@ def test_export_says_what_it_lacks(tmp_path):
         best_run(spec, tmp_path / "out", "a", "RT2")
     with pytest.raises(ValueError, match="has been evaluated yet"):
         best_run(spec, tmp_path / "out", "a", "RT1")
+    with pytest.raises(ValueError, match="has finished yet"):
+        best_run(spec, tmp_path / "out", "a", "RT1", model="final")
+    with pytest.raises(ValueError, match=r"model must be one of \['best', 'final'\], got 'last'"):
+        best_run(spec, tmp_path / "out", "a", "RT1", model="last")
+    with pytest.raises(ValueError, match=r"seed must be one of the seeds 'a' runs on RT1 \(\[0\]\), got True"):
+        best_run(spec, tmp_path / "out", "a", "RT1", seed=True)
     with pytest.raises(ValueError, match="exp_id must be an integer >= 1"):
         export_agent(spec, tmp_path / "out", "a", "RT1", tmp_path / "agents", exp_id=0)
 

@@ -6,17 +6,19 @@ import yaml
 
 from sb3_mpqdpg.experiments import load_spec, run_spec
 
-from experiment_helpers import write_spec
+from experiment_helpers import read_rows, write_spec
 
 
 def test_the_best_agent_exports_loads_and_replays(tmp_path, capsys):
     from sb3_mpqdpg import MPQDPG
     from sb3_mpqdpg import demo, evaluate
     from sb3_mpqdpg.experiments import export_agent
+    from sb3_mpqdpg.experiments.__main__ import main as experiments_main
     from sb3_mpqdpg.experiments.export import find_agents
     from sb3_mpqdpg.zoo import main as zoo
 
-    spec = load_spec(write_spec(tmp_path, name="agents", episodes=4, seeds="[0, 1]"))
+    spec_file = write_spec(tmp_path, name="agents", episodes=4, seeds="[0, 1]")
+    spec = load_spec(spec_file)
     out = tmp_path / "out"
     run_spec(spec, out, executor="serial")
     bests = {}
@@ -61,6 +63,26 @@ def test_the_best_agent_exports_loads_and_replays(tmp_path, capsys):
     assert "RemusTracking-RT1-v0_2/RemusTracking-RT1-v0.zip" in (agents / "README.md").read_text()
     with pytest.raises(ValueError, match="exp_id"):
         export_agent(spec, out, "mpqdpg-n2", "RT1", agents, exp_id=0)
+    # the model training ended with (a fixed budget's policy): of the seed whose last evaluation is best, or the seed named
+    lasts = {cfg.seed: float(read_rows(cfg.folder(out) / "eval.csv")[-1]["eval_reward"])
+             for cfg in spec.runs() if cfg.variant == "mpqdpg-n2"}  # fmt: skip
+    assert all(int(read_rows(cfg.folder(out) / "eval.csv")[-1]["episode"]) == 4 for cfg in spec.runs())
+    final = export_agent(spec, out, "mpqdpg-n2", "RT1", agents, exp_id=3, model="final")
+    source = yaml.safe_load((final.parent / "source.yml").read_text())
+    assert (source["model"], source["episode"], source["seed"]) == ("final", 4, max(lasts, key=lasts.get))
+    assert source["eval_reward"] == lasts[source["seed"]]
+    ended = MPQDPG.load(out / "RT1" / "mpqdpg-n2" / f"seed_{source['seed']}" / "model.zip", device="cpu")
+    np.testing.assert_array_equal(MPQDPG.load(final, device="cpu").predict(obs, deterministic=True)[0],
+                                  ended.predict(obs, deterministic=True)[0])  # fmt: skip
+    assert "| 4 (final) |" in (agents / "README.md").read_text()
+    other = 1 - source["seed"]
+    experiments_main(["export", str(spec_file), "--out", str(out), "--variant", "mpqdpg-n2", "--trajectory", "RT1",
+                      "--to", str(agents), "--exp-id", "3", "--model", "final", "--seed", str(other)])  # fmt: skip
+    assert yaml.safe_load((final.parent / "source.yml").read_text())["seed"] == other
+    with pytest.raises(ValueError, match=r"seed must be one of the seeds 'mpqdpg-n2' runs on RT1 \(\[0, 1\]\), got 5"):
+        export_agent(spec, out, "mpqdpg-n2", "RT1", agents, exp_id=3, seed=5)
+    with pytest.raises(ValueError, match=r"model must be one of \['best', 'final'\], got 'last'"):
+        export_agent(spec, out, "mpqdpg-n2", "RT1", agents, exp_id=3, model="last")
     # the baseline's agent beside it: the demo still replays MPQ-DPG's unless asked for the baseline's
     baseline = export_agent(spec, out, "ddpg", "RT1", agents)
     assert baseline == agents / "ddpg_paper" / "RemusTracking-RT1-v0_1" / "RemusTracking-RT1-v0.zip"

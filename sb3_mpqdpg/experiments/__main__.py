@@ -9,8 +9,9 @@
     python -m sb3_mpqdpg.experiments export experiments/publish.yml --variant mpqdpg-n4 --trajectory RT1
     python -m sb3_mpqdpg.experiments results   # make results: every spec's report and goal page in docs/results/
 
-``export`` writes the best-evaluated model of a variant (over its seeds) to ``--to`` (default
-``trained_agents``) in rl_zoo3's layout (see ``sb3_mpqdpg.experiments.export``).
+``export`` writes the best-evaluated model of a variant (over its seeds, or of ``--seed K``) to ``--to`` (default
+``trained_agents``) in rl_zoo3's layout; ``--model final`` the model a finished run ended with instead (see
+``sb3_mpqdpg.experiments.export``).
 
 Results go to ``--out`` (default ``results/<spec name>`` beside the spec: ``experiments/results/publish``
 for ``experiments/publish.yml``). Git keeps a run's CSVs, evaluations and summaries there (so its numbers
@@ -25,7 +26,7 @@ import argparse
 import re
 from pathlib import Path
 
-from sb3_mpqdpg.experiments.export import export_agent
+from sb3_mpqdpg.experiments.export import MODELS as EXPORT_MODELS, export_agent
 from sb3_mpqdpg.experiments.goal import goal_report
 from sb3_mpqdpg.experiments.pages import write_results_pages
 from sb3_mpqdpg.experiments.report import report
@@ -91,6 +92,10 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--to", default="trained_agents", help="export: the agents folder (default trained_agents)")
     parser.add_argument("--exp-id", type=int, default=1,
                         help="export: the zoo's experiment id (default 1: the env's published agent, which the demo replays)")  # fmt: skip
+    parser.add_argument("--model", choices=list(EXPORT_MODELS), default="best",
+                        help="export: 'best' (default) the best-evaluated model of any seed; 'final' the model a finished "
+                             "run ended with, of the seed whose last evaluation is best")  # fmt: skip
+    parser.add_argument("--seed", type=int, default=None, help="export: only this seed's run")
     args = parser.parse_args(argv)
     if args.command == "results":  # every generated page of docs/results (make results)
         specs = Path(args.spec) if args.spec else REPO_ROOT / "experiments"
@@ -119,7 +124,7 @@ def main(argv: list[str] | None = None) -> None:
         print(f"{len(results)} runs finished ({len(spec.runs())} in the spec); results in {out}")
     elif args.command == "export":
         try:
-            path = export_agent(spec, out, args.variant, args.trajectory, args.to, args.exp_id)
+            path = export_agent(spec, out, args.variant, args.trajectory, args.to, args.exp_id, args.model, args.seed)
         except ValueError as exc:
             parser.error(str(exc))
         print(f"wrote {path} ({path.stat().st_size / 1e6:.1f} MB); source: {path.parent / 'source.yml'}")
