@@ -206,6 +206,9 @@
 #   Seed 1 holds the goal over 400-450: RT1 -186.4 (LOS-PID -186.5), RT2 -549.5 (0.82x; -474.9 at 300, past NMPC);
 #   seed 2 1.05, 0.95 there (1.08, 1.33 over 250-300); seed 0 1.08, 1.44 (1.18, 1.03 over 250-300). RT2 closer than without the
 #   mirror on each seed over 250-300: the zoo config's random references' block (zoo_configs/mpqdpg_tracking.yml).
+#   Seeds 3 and 4: 1.09, 0.95 and 0.97, 0.79 over 400-450 (seed 4 holds the goal too: two seeds of five on both, four on
+#   RT2). Seed 4's final policy, the best last evaluation on the random references (-160.4), is published as
+#   trained_agents/mpqdpg/RemusTracking-Random-v0_3 (export --model final): RT1 -181.0, RT2 -531.1.
 name: tracking
 episodes: 150
 seeds: [0, 1]
@@ -310,6 +313,8 @@ variants:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {n_actors: 4, n_critics: 4, actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5}, seeds: [0, 1, 2]}
   mpqdpg-n2-random-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {critic_selection: random, actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5}, seeds: [0, 1, 2]}
+  mpqdpg-n2-random-avg5e-5-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror-utd2:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {critic_selection: random, actor_averaging: 0.00005, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001, mirror_probability: 0.5, gradient_steps: 2}, env_kwargs: {precision_scale: 0.5}, trajectories: [RT2], seeds: [0, 1]}
   mpqdpg-n2-avg1e-4-general:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001}, trajectories: [Random], seeds: [0, 1], eval_trajectories: [RT1, RT2]}
   mpqdpg-n2-avg1e-4-general-radius6.5:

@@ -10,9 +10,10 @@
 # (docs/mpqdpg.md). RT2: avg5e-5-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror-utd2, the same replaying each
 # transition as its mirror image with probability 0.5 (the sine turns both ways; RT1's spiral one way, where the
 # mirror cost precision) and taking two gradient steps per env step (docs/results/tracking.md).
-# The random references (the generalist, which never sees RT1 or RT2): RT1's block on references down to 6.5 m with
-# their radii drawn curvature-uniform, 300 episodes (...-pre1e-3-general-radius6.5-curvature, the closest generalist;
-# trained_agents/mpqdpg/RemusTracking-Random-v0_2 is its episode 130).
+# The random references (the generalist, which never sees RT1 or RT2): RT1's block with the mirrored replay on
+# references down to 6.5 m with their radii drawn curvature-uniform, 450 episodes (...-general-radius6.5-curvature-mirror:
+# LOS-PID's level on RT1 and RT2 over episodes 400-450 on two seeds of five; trained_agents/mpqdpg/RemusTracking-Random-v0_3
+# is seed 4's final policy; RemusTracking-Random-v0_2 the run without the mirror at its episode 130).
 # RemusTracking-v0: the earlier configuration, avg1e-4 (the paper's hyper-parameters with the weight average), with
 # which the first generalist (trained_agents/mpqdpg/RemusTracking-Random-v0_1) was trained.
 RemusTracking-RT1-v0: &chosen

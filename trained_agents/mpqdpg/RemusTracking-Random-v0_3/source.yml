@@ -1,0 +1,30 @@
+spec: tracking
+variant: mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-general-radius6.5-curvature-mirror
+algo: mpqdpg
+conf: mpqdpg.yml
+hyperparams:
+  actor_averaging: 0.0001
+  gamma: 0.98
+  critic_weight_decay: 0.0
+  actor_learning_rate: 0.001
+  target_tau: 0.005
+  preactivation_penalty: 0.001
+  mirror_probability: 0.5
+reward_scale: 1.0
+trajectory: Random
+seed: 4
+model: final
+episode: 450
+timesteps: 450000
+eval_reward: -160.39832549895425
+eval_episodes: 20
+run_episodes_so_far: 450
+fixed_start_replay:
+  total_reward: -39.771
+  rms_error: 0.183
+  max_error: 1.152
+  tracking_cost: 33.309
+  effort_cost: 6.461
+  settled_rms_error: 0.065
+  lag: -0.034
+  offset: -0.055
