@@ -147,6 +147,8 @@
 # utd2: seed 0 0.83 (-553.8; -440.7 at 150, past NMPC; -697.4 at 70, the pair -924.9), seed 1 0.86 (-574.4; -506.5 at
 #   130; tracking from episode 20), seed 2 0.70 (-471.2, past NMPC's mean: the stretch goal's median; -401.9 at 140):
 #   the goal on every seed, so RT2's chosen configuration (zoo_configs/mpqdpg_tracking.yml).
+# - avg5e-5-...-pre1e-3-utd2 on RT1 (no mirror: it costs RT1 precision), for the stretch goal: 1.00 (seed 0, -186.6;
+#   best -177.7 at 90), against the chosen one-update configuration's 0.96, 0.96, 0.95: not kept.
 # precision0.5 on RT1: 0.91 (seed 0, -170.1) and 0.98 (seed 2, -182.8), the goal on both; seed 1 held one constant
 #   policy from episode 30 (-581 692.2 at 40-100, both tanh actors saturated), stopped at 100. RT2 seed 0 1.23 (the pair
 #   1.39). precision0.5-ig: 1.20 (seed 0), 1.10 (seed 1, tracking from 60): learns where tanh saturated, loses the
@@ -173,6 +175,8 @@
 # random on RT2: seed 0 not learned by 90 (stopped); seeds 1 and 2 1.58 and 1.55, as close as EABE's 1.52, 1.34, 3.59.
 # - mpqdpg-n4-...-pre1e-3, mpqdpg-n2-random-...-pre1e-3: n = 4 and the random critic under RT1's chosen configuration.
 #   n4 1.22, 1.01, 1.00; random 0.95, 0.91, 0.95 (EABE 0.96, 0.96, 0.95): the ablation holds the goal too.
+# - mpqdpg-n2-random-...-pre1e-3-mirror-utd2: the random critic under RT2's chosen configuration: 1.22 (seed 0, -523.2
+#   at 150, its best), 0.70 (-466.3), 0.73 (-490.6), both past NMPC's mean (EABE 0.83, 0.86, 0.70).
 # - ddpg-gamma0.98-precision0.5: DDPG with the discount of MPQ-DPG's chosen configuration, for a comparison of
 #   equally screened algorithms: 1.06, 1.15, 1.04 (at 0.99: 1.00, 1.12, 1.06); seed 2's -165.8 at 140 is the best
 #   single RT1 evaluation of any run, -186.9 at 150.
