@@ -7,11 +7,12 @@ import signal
 import subprocess
 import sys
 import time
+from types import SimpleNamespace
 
 import pytest
 
 from experiment_helpers import REPO, rows_but_wall_time, write_spec
-from sb3_mpqdpg.experiments import load_spec, run_spec
+from sb3_mpqdpg.experiments import load_spec, local_cluster, run_spec
 from sb3_mpqdpg.experiments.local_cluster import RAY, LocalCluster, parent_of
 
 pytestmark = pytest.mark.skipif(not RAY.exists(), reason="Ray's command line is not installed")
@@ -59,3 +60,27 @@ def test_a_sweep_on_a_two_node_cluster_survives_the_death_of_a_node(tmp_path):
             if name == "episodes.csv":
                 assert [int(r["episode"]) for r in kept] == list(range(1, 9))  # each episode once
             assert kept == uninterrupted, (run.name, name)
+
+
+def test_a_probe_that_hangs_is_tried_again_until_the_wait_for_the_cluster_ends(monkeypatch):
+    """A probe of the cluster that hangs (a head still starting on a busy machine) does not end the wait for its
+    CPUs: the next probe is tried, and only the wait's own deadline raises."""
+    answers = []
+
+    def run(args, **kwargs):
+        answers.append(kwargs["timeout"])
+        if len(answers) == 1:
+            raise subprocess.TimeoutExpired(args, kwargs["timeout"])
+        return subprocess.CompletedProcess(args, 0, stdout="2.0\n", stderr="")
+
+    monkeypatch.setattr(local_cluster.subprocess, "run", run)
+    cluster = SimpleNamespace(address="127.0.0.1:1", env={})
+    LocalCluster.wait_for_cpus(cluster, 2, timeout=30)
+    assert len(answers) == 2 and all(0 < t <= 60 for t in answers)
+
+    def hangs(args, **kwargs):
+        raise subprocess.TimeoutExpired(args, kwargs["timeout"])
+
+    monkeypatch.setattr(local_cluster.subprocess, "run", hangs)
+    with pytest.raises(TimeoutError, match="did not reach 2 CPUs"):
+        LocalCluster.wait_for_cpus(cluster, 2, timeout=0.5)

@@ -77,7 +77,11 @@ class LocalCluster:
         probe = f"import ray; ray.init(address={self.address!r}, log_to_driver=False); print(ray.cluster_resources().get('CPU', 0))"
         deadline = time.time() + timeout
         while time.time() < deadline:
-            done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=60, env=self.env)
+            try:
+                done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                                      timeout=max(1.0, min(60.0, deadline - time.time())), env=self.env)  # fmt: skip
+            except subprocess.TimeoutExpired:  # a probe that hangs (a head still starting on a busy machine): again
+                continue
             if done.returncode == 0 and done.stdout.split() and float(done.stdout.split()[-1]) >= cpus:
                 return
             time.sleep(1.0)
