@@ -177,12 +177,14 @@
 #   n4 1.22, 1.01, 1.00; random 0.95, 0.91, 0.95 (EABE 0.96, 0.96, 0.95): the ablation holds the goal too.
 # - mpqdpg-n2-random-...-pre1e-3-mirror-utd2: the random critic under RT2's chosen configuration: 1.22 (seed 0, -523.2
 #   at 150, its best), 0.70 (-466.3), 0.73 (-490.6), both past NMPC's mean (EABE 0.83, 0.86, 0.70).
+# - mpqdpg-n4-...-pre1e-3-mirror-utd2: n = 4 under RT2's chosen configuration: 0.96 (best -602.0 at 120), 1.23 (still
+#   improving: -701.2 at 150), 1.64; behind n = 2 on every seed, as on RT1.
 # - ddpg-gamma0.98-precision0.5: DDPG with the discount of MPQ-DPG's chosen configuration, for a comparison of
 #   equally screened algorithms: 1.06, 1.15, 1.04 (at 0.99: 1.00, 1.12, 1.06); seed 2's -165.8 at 140 is the best
 #   single RT1 evaluation of any run, -186.9 at 150.
 # - ddpg-precision0.5-mirror-utd2: DDPG on RT2 with RT2's two data-side levers (the mirror, two updates a step), for a
 #   comparison of equally screened algorithms on RT2: 1.13 (seed 0; -78 004.0 at 130), 0.73 (seed 1, past NMPC's mean;
-#   -433.2 at 150); seed 2 tracking from episode 90, stopped at 130 (resumable): 1.24 over 100-130 (-511.5 at 130). MPQ-DPG's utd2 0.83, 0.86, 0.70.
+#   -433.2 at 150); seed 2 1.03 (-511.5 at 130, its best). MPQ-DPG's utd2 0.83, 0.86, 0.70.
 # The generalist, mpqdpg-n2-avg1e-4-general: avg1e-4 trained on RemusTracking-Random-v0 (a new reference
 # at every reset: circles, spirals, sines, lines; docs/environment.md), evaluated on random references
 # (eval.csv) and on RT1 and RT2, which it never trains on (eval_RT1.csv, eval_RT2.csv).
