@@ -177,6 +177,8 @@
 #   n4 1.22, 1.01, 1.00; random 0.95, 0.91, 0.95 (EABE 0.96, 0.96, 0.95): the ablation holds the goal too.
 # - mpqdpg-n2-random-...-pre1e-3-mirror-utd2: the random critic under RT2's chosen configuration: 1.22 (seed 0, -523.2
 #   at 150, its best), 0.70 (-466.3), 0.73 (-490.6), both past NMPC's mean (EABE 0.83, 0.86, 0.70).
+# - mpqdpg-n2-...-precision0.25-pre1e-3: RT1's chosen configuration with the precision term's scale at 0.25 m, for
+#   the RT1 stretch: 0.93 (-169.6 at 150, still improving), 0.96 against 0.5's 0.96, 0.96.
 # - mpqdpg-n4-...-pre1e-3-mirror-utd2: n = 4 under RT2's chosen configuration: 0.96 (best -602.0 at 120), 1.23 (still
 #   improving: -701.2 at 150), 1.64; behind n = 2 on every seed, as on RT1.
 # - ddpg-gamma0.98-precision0.5: DDPG with the discount of MPQ-DPG's chosen configuration, for a comparison of
@@ -289,6 +291,8 @@ variants:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, action_bounding: inverting-gradients}, env_kwargs: {precision_scale: 0.5}, seeds: [0, 1]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5}, seeds: [0, 1, 2]}
+  mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.25-pre1e-3:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.25}, seeds: [0, 1]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001, mirror_probability: 0.5}, env_kwargs: {precision_scale: 0.5}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror-cost0.1:
