@@ -134,6 +134,8 @@ class RemusTrackingEnv(gym.Env):
     :param precision_scale: ours, ``reward="log"`` only: add the bounded precision term
         ``-(1 - exp(-||e_k|| / precision_scale))`` (in (-1, 0], a slope of ``1 / precision_scale`` per metre at
         the path, where eq. (15)'s ``e_k' e_k`` has none) to the training reward, in metres (e.g. 0.5; None: off).
+    :param precision_weight: ours, with ``precision_scale`` only: the precision term's weight (default 1), so
+        ``-log(1 + cost_scale * c_k) - precision_weight * (1 - exp(-||e_k|| / precision_scale))``.
     :param fine_scale: ours, tracking observation only: also give the error now divided by ``fine_scale``
         metres (e.g. 0.5), for resolution near the path (None: off).
     :param integral_time: ours, tracking observation only: also give the exponential average of the error
@@ -212,6 +214,7 @@ class RemusTrackingEnv(gym.Env):
     position_scale: float = 5.0
     cost_scale: float = 1.0
     precision_scale: float | None = None
+    precision_weight: float = 1.0
     fine_scale: float | None = None
     integral_time: float | None = None
     random_families: tuple[str, ...] = RANDOM_FAMILIES
@@ -255,6 +258,7 @@ class RemusTrackingEnv(gym.Env):
         reward: str = "paper",
         cost_scale: float = 1.0,
         precision_scale: float | None = None,
+        precision_weight: float = 1.0,
         fine_scale: float | None = None,
         integral_time: float | None = None,
         random_families: tuple[str, ...] | list[str] = RANDOM_FAMILIES,
@@ -279,7 +283,8 @@ class RemusTrackingEnv(gym.Env):
             max_rudder=max_rudder, initial_state_ranges=initial_state_ranges, position_bounds=position_bounds,
             integrator=integrator, substeps=substeps, coefficients=coefficients, render_mode=render_mode,
             observation=observation, lookahead=lookahead, position_scale=position_scale, reward=reward,
-            cost_scale=cost_scale, precision_scale=precision_scale, fine_scale=fine_scale, integral_time=integral_time,
+            cost_scale=cost_scale, precision_scale=precision_scale, precision_weight=precision_weight,
+            fine_scale=fine_scale, integral_time=integral_time,
             random_families=random_families, random_min_radius=random_min_radius, random_radius_law=random_radius_law,
             random_start_heading=random_start_heading,
             current=current, coefficient_uncertainty=coefficient_uncertainty, plant_coefficients=plant_coefficients,
@@ -289,7 +294,7 @@ class RemusTrackingEnv(gym.Env):
         )  # fmt: skip
         self._check_formulation(observation, lookahead, position_scale, reward, cost_scale)
         self._check_precision_channels(fine_scale, integral_time)
-        self._check_precision_scale(precision_scale)
+        self._check_precision_scale(precision_scale, precision_weight)
         self.random_families = check_random_families(random_families)
         self.random_min_radius = check_random_min_radius(random_min_radius)
         self.random_radius_law = check_random_radius_law(random_radius_law)
@@ -409,7 +414,7 @@ class RemusTrackingEnv(gym.Env):
         self.integral_time = None if integral_time is None else float(integral_time)
         self._integral = (0.0, 0.0)  # the error's exponential average, earth frame (integral_time)
 
-    def _check_precision_scale(self, precision_scale) -> None:
+    def _check_precision_scale(self, precision_scale, precision_weight) -> None:
         if precision_scale is not None and not is_positive_finite(precision_scale):
             raise ValueError(
                 f"precision_scale must be None (off) or a positive finite number of metres, got {precision_scale!r}"
@@ -417,6 +422,12 @@ class RemusTrackingEnv(gym.Env):
         if precision_scale is not None and self.reward_mode != "log":
             raise ValueError(f"precision_scale is a term of reward='log', got reward={self.reward_mode!r}")
         self.precision_scale = None if precision_scale is None else float(precision_scale)
+        if not is_positive_finite(precision_weight):
+            raise ValueError(f"precision_weight must be a positive finite number, got {precision_weight!r}")
+        if precision_scale is None and precision_weight != 1.0:
+            raise ValueError(f"precision_weight weighs the precision term: set precision_scale too, got "
+                             f"precision_weight={precision_weight!r} with precision_scale=None")  # fmt: skip
+        self.precision_weight = float(precision_weight)
 
     def _set_disturbances(self, current, coefficient_uncertainty, plant_coefficients, sensor_noise, max_rudder_rate,
                           thrust_time_constant) -> None:  # fmt: skip
@@ -758,7 +769,7 @@ class RemusTrackingEnv(gym.Env):
         paper_reward = -(tracking_cost + effort_cost)  # eq. (15)
         reward = paper_reward if self.reward_mode == "paper" else -math.log1p(self.cost_scale * (tracking_cost + effort_cost))
         if self.precision_scale is not None:  # the bounded precision term (ours), steepest at the path
-            reward -= 1.0 - math.exp(-math.sqrt(tracking_cost) / self.precision_scale)
+            reward -= self.precision_weight * (1.0 - math.exp(-math.sqrt(tracking_cost) / self.precision_scale))
 
         new = integrate_unchecked(x, y, psi, u, v, r, thrust, rudder, self.Ts, self._k_model, self.integrator, self.substeps)
         current = self._current_state

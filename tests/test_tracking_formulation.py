@@ -162,6 +162,16 @@ def test_the_precision_term_is_bounded_steep_at_the_path_and_leaves_the_paper_un
     assert (near[1] - near[0]) / 0.01 == pytest.approx(1.0 / precision_scale, rel=0.03)
 
 
+def test_the_precision_weight_scales_the_term_and_nothing_else():
+    log = RemusTrackingEnv("RT1", reward="log", cost_scale=0.1)
+    weighted = RemusTrackingEnv("RT1", reward="log", cost_scale=0.1, precision_scale=0.5, precision_weight=0.1)
+    for r_log, info_log, r_weighted, info in _side_by_side(log, weighted, 5, _actions(100, seed=6)):
+        for key in ("paper_reward", "tracking_cost", "effort_cost"):
+            assert info[key] == info_log[key]
+        distance = float(np.linalg.norm(info["tracking_error"]))
+        assert r_log - r_weighted == pytest.approx(0.1 * (1.0 - math.exp(-distance / 0.5)), rel=1e-9, abs=1e-12)
+
+
 def test_episode_totals_stay_in_paper_units_whatever_the_training_reward():
     class Replay:  # the same actions, whatever it is shown
         def __init__(self):
@@ -252,6 +262,9 @@ def test_rt2_reference_velocity_feeds_forward():
         ({"reward": "log", "precision_scale": math.nan}, "precision_scale"),
         ({"reward": "log", "precision_scale": True}, "precision_scale"),
         ({"precision_scale": 0.5}, "precision_scale"),  # a term of reward='log' only
+        ({"reward": "log", "precision_scale": 0.5, "precision_weight": 0.0}, "precision_weight"),
+        ({"reward": "log", "precision_scale": 0.5, "precision_weight": math.inf}, "precision_weight"),
+        ({"reward": "log", "precision_weight": 0.1}, "precision_weight"),  # weighs the term: precision_scale too
         ({"observation": "tracking", "fine_scale": 0.0}, "fine_scale"),
         ({"observation": "tracking", "fine_scale": True}, "fine_scale"),
         ({"observation": "tracking", "integral_time": -2.0}, "integral_time"),
