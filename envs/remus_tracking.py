@@ -744,6 +744,17 @@ class RemusTrackingEnv(gym.Env):
             info[key] = sum(period[key] for period in periods)
         return obs, total, terminated, truncated, info
 
+    def training_reward(self, tracking_cost: float, effort_cost: float) -> float:
+        """The reward ``step`` returns for one control period whose eq. (15) parts are ``e_k' e_k`` (``tracking_cost``)
+        and ``tau_k' H tau_k`` (``effort_cost``): eq. (15) itself with ``reward="paper"``, else the log cost and,
+        with ``precision_scale``, the precision term (ours). Scores any controller's episode as this env trains."""
+        if self.reward_mode == "paper":
+            return -(tracking_cost + effort_cost)
+        reward = -math.log1p(self.cost_scale * (tracking_cost + effort_cost))
+        if self.precision_scale is not None:  # the bounded precision term (ours), steepest at the path
+            reward -= self.precision_weight * (1.0 - math.exp(-math.sqrt(tracking_cost) / self.precision_scale))
+        return reward
+
     def _period(self, thrust: float, rudder: float):
         """One control period of ``Ts`` under the (finite) action ``[thrust, rudder]``: ``step``'s five values."""
         base = None
@@ -767,9 +778,7 @@ class RemusTrackingEnv(gym.Env):
         tracking_cost = ex * ex + ey * ey
         effort_cost = h11 * thrust * thrust + 2.0 * h12 * thrust * rudder + h22 * rudder * rudder
         paper_reward = -(tracking_cost + effort_cost)  # eq. (15)
-        reward = paper_reward if self.reward_mode == "paper" else -math.log1p(self.cost_scale * (tracking_cost + effort_cost))
-        if self.precision_scale is not None:  # the bounded precision term (ours), steepest at the path
-            reward -= self.precision_weight * (1.0 - math.exp(-math.sqrt(tracking_cost) / self.precision_scale))
+        reward = self.training_reward(tracking_cost, effort_cost)
 
         new = integrate_unchecked(x, y, psi, u, v, r, thrust, rudder, self.Ts, self._k_model, self.integrator, self.substeps)
         current = self._current_state

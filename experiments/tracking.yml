@@ -323,6 +323,10 @@ variants:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {n_actors: 4, n_critics: 4, actor_averaging: 0.0001}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
   mpqdpg-n2-random-avg1e-4:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {critic_selection: random, actor_averaging: 0.0001}, trajectories: [RT1, RT2], seeds: [0, 1, 2]}
+  mpqdpg-n2-random-avg1e-4-gamma0.98:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {critic_selection: random, actor_averaging: 0.0001, gamma: 0.98}}
+  mpqdpg-n2-random-avg1e-4-ddpglike:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {critic_selection: random, actor_averaging: 0.0001, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005}}
   mpqdpg-n4-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {n_actors: 4, n_critics: 4, actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5}, seeds: [0, 1, 2]}
   mpqdpg-n2-random-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3:
