@@ -178,7 +178,11 @@
 # - mpqdpg-n2-random-...-pre1e-3-mirror-utd2: the random critic under RT2's chosen configuration: 1.22 (seed 0, -523.2
 #   at 150, its best), 0.70 (-466.3), 0.73 (-490.6), both past NMPC's mean (EABE 0.83, 0.86, 0.70).
 # - mpqdpg-n2-...-precision0.25-pre1e-3: RT1's chosen configuration with the precision term's scale at 0.25 m, for
-#   the RT1 stretch: 0.93 (-169.6 at 150, still improving), 0.96 against 0.5's 0.96, 0.96.
+#   the RT1 stretch: 0.93, 0.96 against 0.5's 0.96, 0.96; carried on to 300 (resumed at 150): 0.92, 0.94, 0.95 and
+#   0.93, 0.93, 0.93 over 150-200, 200-250, 250-300 (best -169.2, -168.2): level from 150 on, 1.12x NMPC's mean.
+# - mpqdpg-n2-...-pre1e-3-knee10: the log's knee at c = 10 instead of 1 (cost_scale 0.1, precision_weight 0.1,
+#   reward_scale 10: -10 log(1 + c / 10) and the precision term), for RT1's approach from the start, where two thirds
+#   of NMPC's lead lie (docs/results/tracking.md, the RT1 stretch): 4.77, 1.25, later to learn (episodes 80, 50).
 # - mpqdpg-n4-...-pre1e-3-mirror-utd2: n = 4 under RT2's chosen configuration: 0.96 (best -602.0 at 120), 1.23 (still
 #   improving: -701.2 at 150), 1.64; behind n = 2 on every seed, as on RT1.
 # - ddpg-gamma0.98-precision0.5: DDPG with the discount of MPQ-DPG's chosen configuration, for a comparison of
