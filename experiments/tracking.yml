@@ -175,6 +175,9 @@
 # random on RT2: seed 0 not learned by 90 (stopped); seeds 1 and 2 1.58 and 1.55, as close as EABE's 1.52, 1.34, 3.59.
 # - mpqdpg-n4-...-pre1e-3, mpqdpg-n2-random-...-pre1e-3: n = 4 and the random critic under RT1's chosen configuration.
 #   n4 1.22, 1.01, 1.00; random 0.95, 0.91, 0.95 (EABE 0.96, 0.96, 0.95): the ablation holds the goal too.
+# - mpqdpg-n2-random-avg1e-4-gamma0.98, mpqdpg-n2-random-avg1e-4-ddpglike: which lever makes the random critic as good
+#   as EABE, one at a time over random-avg1e-4 (235, 261: not tracking by 150). The discount: 1.28, 1.11 (EABE's
+#   gamma0.98 1.27, 1.05); DDPG's stabilisers: 1.36, 1.67 (EABE's ddpglike 1.35, 1.15).
 # - mpqdpg-n2-random-...-pre1e-3-mirror-utd2: the random critic under RT2's chosen configuration: 1.22 (seed 0, -523.2
 #   at 150, its best), 0.70 (-466.3), 0.73 (-490.6), both past NMPC's mean (EABE 0.83, 0.86, 0.70).
 # - mpqdpg-n2-...-precision0.25-pre1e-3: RT1's chosen configuration with the precision term's scale at 0.25 m, for
