@@ -294,7 +294,7 @@ class RemusTrackingEnv(gym.Env):
         )  # fmt: skip
         self._check_formulation(observation, lookahead, position_scale, reward, cost_scale)
         self._check_precision_channels(fine_scale, integral_time)
-        self._check_precision_scale(precision_scale, precision_weight)
+        self._check_precision_term(precision_scale, precision_weight)
         self.random_families = check_random_families(random_families)
         self.random_min_radius = check_random_min_radius(random_min_radius)
         self.random_radius_law = check_random_radius_law(random_radius_law)
@@ -414,7 +414,7 @@ class RemusTrackingEnv(gym.Env):
         self.integral_time = None if integral_time is None else float(integral_time)
         self._integral = (0.0, 0.0)  # the error's exponential average, earth frame (integral_time)
 
-    def _check_precision_scale(self, precision_scale, precision_weight) -> None:
+    def _check_precision_term(self, precision_scale, precision_weight) -> None:
         if precision_scale is not None and not is_positive_finite(precision_scale):
             raise ValueError(
                 f"precision_scale must be None (off) or a positive finite number of metres, got {precision_scale!r}"

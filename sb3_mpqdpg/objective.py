@@ -65,10 +65,11 @@ def objective(agent: str, controllers: list[str], env_id: str, episodes: int, se
     """Score ``agent`` and every controller on ``episodes`` starts by eq. (15) and by ``agent``'s training reward."""
     if episodes < 1:
         raise ValueError(f"episodes must be >= 1, got {episodes}")
-    if split_label(agent)[1] in CONTROLLERS:
+    model_entry = split_label(agent)[1]
+    if model_entry in CONTROLLERS:
         raise ValueError(f"AGENT must be a saved model [algo:]path.zip (a classical controller has no training reward), "
                          f"got {agent!r}")  # fmt: skip
-    gamma = float(load_model(split_label(agent)[1]).gamma)
+    gamma = float(load_model(model_entry).gamma)
     env = gym.make(env_id, **env_kwargs_of(agent))
     results = run_controllers([agent, *controllers], env_id, [(seed + i, None) for i in range(episodes)])
     table = {name: scores(records, env, gamma) for name, records in results.items()}
