@@ -19,6 +19,8 @@ every flag to rl_zoo3 unchanged:
   scaled down linearly to F at sample E (:class:`~sb3_mpqdpg.common.noise.AnnealedActionNoise`);
 - ``mirror_probability: p`` (ours): each replayed transition mirrored with probability p, for an env with
   ``mirror_signs()`` (:class:`~sb3_mpqdpg.common.symmetry.MirroredReplayBuffer`);
+- ``actor_learning_rate: lin_X`` (MPQ-DPG's and ``ddpg_paper``'s actor learning rate) as rl_zoo3's ``lin_X``
+  for ``learning_rate``: ``X`` brought down linearly to 0 over the run (:func:`learning_rate_schedules`);
 - ``env_kwargs`` in a config's env block (e.g. ``zoo_configs/mpqdpg_tracking.yml``): ``train`` passes
   them as rl_zoo3's ``--env-kwargs`` (so they are saved in the run's ``args.yml``, which ``enjoy``
   reads back) unless the command line gives ``--env-kwargs`` itself; they never reach the model.
@@ -84,6 +86,7 @@ def _with_noise_dt(preprocess):
         mirror = hyperparams.pop("mirror_probability", None)
         if mirror is not None:  # ours: the env's mirror symmetry in the replay buffer's samples
             hyperparams.update(mirrored_replay_buffer(env, mirror))
+        hyperparams = learning_rate_schedules(hyperparams)  # rl_zoo3 converts learning_rate only
         if hyperparams.get("noise_std") is not None:  # a list: one per action (ours); rl_zoo3 broadcasts it
             noise_sigma(hyperparams["noise_std"], env.action_space.shape[0])
         hyperparams = preprocess(self, hyperparams, saved_hyperparams, env)
@@ -98,6 +101,34 @@ def _with_noise_dt(preprocess):
 
     wrapper._sb3_mpqdpg = True  # type: ignore[attr-defined]
     return wrapper
+
+
+SCHEDULED_RATES = ("learning_rate", "actor_learning_rate")
+
+
+def learning_rate_schedules(params: dict[str, Any]) -> dict[str, Any]:
+    """``params`` with each learning rate written ``"lin_X"`` (rl_zoo3's format) as rl_zoo3's linear schedule:
+    ``X`` at the start, brought down linearly to 0 at the run's end (SB3's progress remaining, so a resumed run
+    goes on where it stopped). Floats and schedules pass unchanged; any other string is a ``ValueError``."""
+    from rl_zoo3.utils import SimpleLinearSchedule
+
+    out = dict(params)
+    for key in SCHEDULED_RATES:
+        value = out.get(key)
+        if not isinstance(value, str):
+            continue
+        kind, _, initial = value.partition("_")
+        try:
+            rate = float(initial)
+        except ValueError:
+            rate = None
+        if kind != "lin" or rate is None or not 0 < rate < float("inf"):
+            raise ValueError(
+                f"{key}={value!r}: a learning rate is a positive number or 'lin_X' (X > 0, "
+                "brought down linearly to 0 over the run)"
+            )
+        out[key] = SimpleLinearSchedule(rate)
+    return out
 
 
 def register_with_zoo() -> None:
@@ -180,7 +211,8 @@ def load_hyperparams(
 ) -> dict[str, Any]:
     """The constructor keyword arguments of one env block of a zoo config, as rl_zoo3 would build them.
 
-    Handles what this project's configs use: ``policy_kwargs`` (a Python string), ``noise_type`` /
+    Handles what this project's configs use: ``policy_kwargs`` (a Python string), ``lin_X`` learning rates
+    (:func:`learning_rate_schedules`), ``noise_type`` /
     ``noise_std`` / ``noise_dt`` / ``noise_anneal`` (to an ``ActionNoise``), ``mirror_probability`` (to the replay
     buffer of :func:`~sb3_mpqdpg.common.symmetry.mirrored_replay_buffer`, from ``env``'s ``mirror_signs()``), and drops what belongs to the launcher
     (``n_timesteps``, ``policy``, ``callback``). ``overrides`` are merged into the block first, as
@@ -226,7 +258,7 @@ def load_hyperparams(
         if env is None:
             raise ValueError(f"{conf_file}: mirror_probability needs the env (load_hyperparams(..., env=env))")
         params.update(mirrored_replay_buffer(env, mirror))
-    return params
+    return learning_rate_schedules(params)
 
 
 if __name__ == "__main__":
