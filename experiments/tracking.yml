@@ -186,6 +186,15 @@
 # - mpqdpg-n2-...-pre1e-3-knee10: the log's knee at c = 10 instead of 1 (cost_scale 0.1, precision_weight 0.1,
 #   reward_scale 10: -10 log(1 + c / 10) and the precision term), for RT1's approach from the start, where two thirds
 #   of NMPC's lead lie (docs/results/tracking.md, the RT1 stretch): 4.77, 1.25, later to learn (episodes 80, 50).
+# - mpqdpg-n2-...-pre1e-3-buffer100k: RT1's chosen configuration with a replay buffer of 100 episodes (the paper's
+#   10), for the RT1 stretch: 11.07 on seed 0 (above -1 000 up to episode 130; -469.5 at 150): much later to learn,
+#   as buffer100k was under the paper's settings. Seed 1 not run.
+# - mpqdpg-n2-...-pre1e-3-lin: the same with both learning rates brought down linearly to 0 over the run (lin_1e-3,
+#   rl_zoo3's schedule), for the stretch's optimisation: 1.09 on seed 0 (best -192.4 at 130): it learned sooner
+#   (-225.8 at 70) and levelled off short of LOS-PID's mean as the rates fell.
+# - mpqdpg-n2-...-pre1e-3-lin300: the same over 300 episodes (the rates at half their start at 150): 1.06, 0.92, 0.91,
+#   0.97 (seed 0) and 0.92, 0.93, 0.97, 0.98 (seed 1) over 100-150, 150-200, 200-250, 250-300; best -168.6, -166.2;
+#   back to -175.0..-186.9 over 250-300 as the rates near 0. No closer to NMPC than precision0.25's plateau.
 # - mpqdpg-n4-...-pre1e-3-mirror-utd2: n = 4 under RT2's chosen configuration: 0.96 (best -602.0 at 120), 1.23 (still
 #   improving: -701.2 at 150), 1.64; behind n = 2 on every seed, as on RT1.
 # - ddpg-gamma0.98-precision0.5: DDPG with the discount of MPQ-DPG's chosen configuration, for a comparison of
@@ -306,6 +315,8 @@ variants:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: lin_1e-3, learning_rate: lin_1e-3, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5}, seeds: [0, 1]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-lin300:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: lin_1e-3, learning_rate: lin_1e-3, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5}, seeds: [0, 1], episodes: 300}
+  mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-critic800:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001, policy_kwargs: "dict(net_arch=dict(pi=[400, 300], qf=[800, 600]))"}, env_kwargs: {precision_scale: 0.5}, seeds: [0, 1]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-knee10:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5, precision_weight: 0.1, cost_scale: 0.1}, reward_scale: 10, seeds: [0, 1]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror:
