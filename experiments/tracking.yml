@@ -195,6 +195,8 @@
 # - mpqdpg-n2-...-pre1e-3-lin300: the same over 300 episodes (the rates at half their start at 150): 1.06, 0.92, 0.91,
 #   0.97 (seed 0) and 0.92, 0.93, 0.97, 0.98 (seed 1) over 100-150, 150-200, 200-250, 250-300; best -168.6, -166.2;
 #   back to -175.0..-186.9 over 250-300 as the rates near 0. No closer to NMPC than precision0.25's plateau.
+# - mpqdpg-n2-...-pre1e-3-critic800: the chosen configuration with critics of 800-600 (the actors 400-300), at 1.9x
+#   the wall time: 1.03, 0.93 (best -183.5 at 120, -168.4 at 140); no closer to NMPC. Not kept.
 # - mpqdpg-n4-...-pre1e-3-mirror-utd2: n = 4 under RT2's chosen configuration: 0.96 (best -602.0 at 120), 1.23 (still
 #   improving: -701.2 at 150), 1.64; behind n = 2 on every seed, as on RT1.
 # - ddpg-gamma0.98-precision0.5: DDPG with the discount of MPQ-DPG's chosen configuration, for a comparison of
@@ -317,6 +319,8 @@ variants:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: lin_1e-3, learning_rate: lin_1e-3, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5}, seeds: [0, 1], episodes: 300}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-critic800:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001, policy_kwargs: "dict(net_arch=dict(pi=[400, 300], qf=[800, 600]))"}, env_kwargs: {precision_scale: 0.5}, seeds: [0, 1]}
+  mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre3e-4:
+    {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.0003}, env_kwargs: {precision_scale: 0.5}, seeds: [0, 1]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-knee10:
     {algo: mpqdpg, conf: zoo_configs/mpqdpg.yml, hyperparams: {actor_averaging: 0.0001, gamma: 0.98, critic_weight_decay: 0.0, actor_learning_rate: 0.001, target_tau: 0.005, preactivation_penalty: 0.001}, env_kwargs: {precision_scale: 0.5, precision_weight: 0.1, cost_scale: 0.1}, reward_scale: 10, seeds: [0, 1]}
   mpqdpg-n2-avg1e-4-gamma0.98-ddpglike-precision0.5-pre1e-3-mirror:

@@ -74,7 +74,7 @@ def test_a_probe_that_hangs_is_tried_again_until_the_wait_for_the_cluster_ends(m
         return subprocess.CompletedProcess(args, 0, stdout="2.0\n", stderr="")
 
     monkeypatch.setattr(local_cluster.subprocess, "run", run)
-    cluster = SimpleNamespace(address="127.0.0.1:1", env={})
+    cluster = SimpleNamespace(address="127.0.0.1:1", env={}, nodes=[])
     LocalCluster.wait_for_cpus(cluster, 2, timeout=30)
     assert len(answers) == 2 and all(0 < t <= 60 for t in answers)
 
@@ -84,3 +84,18 @@ def test_a_probe_that_hangs_is_tried_again_until_the_wait_for_the_cluster_ends(m
     monkeypatch.setattr(local_cluster.subprocess, "run", hangs)
     with pytest.raises(TimeoutError, match="did not reach 2 CPUs"):
         LocalCluster.wait_for_cpus(cluster, 2, timeout=0.5)
+
+
+def test_a_node_that_cannot_start_is_reported_with_what_it_said_after_a_second_try(tmp_path, monkeypatch):
+    """``ray start`` that exits at once (a port taken meanwhile, say) ends the wait at once, not at its timeout: the
+    cluster is tried again on fresh ports, then the error says which node failed and what it printed."""
+    tries = tmp_path / "tries"
+    fake_ray = tmp_path / "ray"
+    fake_ray.write_text(f"#!/bin/sh\necho try >> {tries}\necho 'Failed to start the GCS: port taken' >&2\nexit 1\n")
+    fake_ray.chmod(0o755)
+    monkeypatch.setattr(local_cluster, "RAY", fake_ray)
+    # no Ray at the address: every probe answers at once that nothing is there
+    monkeypatch.setattr(local_cluster.subprocess, "run", lambda args, **kwargs: subprocess.CompletedProcess(args, 1, "", "no"))
+    with pytest.raises(RuntimeError, match=r"node 0 .* exited \(1\).*port taken"):
+        LocalCluster(nodes=2, cpus_per_node=1)
+    assert tries.read_text().split() == ["try"] * local_cluster.START_TRIES

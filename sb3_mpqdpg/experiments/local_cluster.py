@@ -20,6 +20,9 @@ import time
 from pathlib import Path
 
 RAY = Path(sys.executable).with_name("ray")
+#: Tries at starting the whole cluster: a port taken between :func:`free_port` and ``ray start``, or a head too slow
+#: to come up on a busy machine, gets a second try on fresh ports
+START_TRIES = 2
 
 
 def free_port() -> int:
@@ -49,43 +52,62 @@ class LocalCluster:
             raise FileNotFoundError(f"Ray's command line is not installed beside {sys.executable}")
         if not (isinstance(nodes, int) and nodes >= 1 and isinstance(cpus_per_node, int) and cpus_per_node >= 1):
             raise ValueError(f"nodes and cpus_per_node must be integers >= 1, got {nodes!r} and {cpus_per_node!r}")
-        self.temp = Path(tempfile.mkdtemp(prefix="ray", dir="/tmp"))  # short: Ray's socket paths must stay < 108
-        self.port = free_port()
-        self.address = f"127.0.0.1:{self.port}"
         self.env = {**os.environ, "RAY_USAGE_STATS_ENABLED": "0", **(env or {})}
         self.cpus_per_node = cpus_per_node
-        self.nodes: list[subprocess.Popen] = []
-        try:
-            for i in range(nodes):
-                self._start(i)
-                self.wait_for_cpus((i + 1) * cpus_per_node)
-        except BaseException:
-            self.stop()
-            raise
+        for tries_left in reversed(range(START_TRIES)):
+            self.temp = Path(tempfile.mkdtemp(prefix="ray", dir="/tmp"))  # short: Ray's socket paths must stay < 108
+            self.port = free_port()
+            self.address = f"127.0.0.1:{self.port}"
+            self.nodes: list[subprocess.Popen] = []
+            try:
+                for i in range(nodes):
+                    self._start(i)
+                    self.wait_for_cpus((i + 1) * cpus_per_node)
+                return
+            except (TimeoutError, RuntimeError):  # a node that did not come up: again on fresh ports, once
+                self.stop()
+                if not tries_left:
+                    raise
+            except BaseException:
+                self.stop()
+                raise
+
+    def _stderr(self, i: int) -> Path:
+        return self.temp / f"node{i}.err"
 
     def _start(self, i: int) -> None:
         role = ["--head", "--port", str(self.port), "--include-dashboard", "false", "--temp-dir", str(self.temp)] if i == 0 \
             else ["--address", self.address]  # fmt: skip
         ports = ["--dashboard-agent-listen-port", str(free_port()),
                  "--min-worker-port", str(20000 + 1000 * i), "--max-worker-port", str(20999 + 1000 * i)]  # fmt: skip
-        self.nodes.append(subprocess.Popen(
-            [str(RAY), "start", *role, *ports, "--num-cpus", str(self.cpus_per_node), "--block", "--disable-usage-stats"],
-            env=self.env, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))  # fmt: skip
+        with open(self._stderr(i), "w") as stderr:  # what `ray start` says if it fails (the child keeps the file)
+            self.nodes.append(subprocess.Popen(
+                [str(RAY), "start", *role, *ports, "--num-cpus", str(self.cpus_per_node), "--block", "--disable-usage-stats"],
+                env=self.env, start_new_session=True, stdout=subprocess.DEVNULL, stderr=stderr))  # fmt: skip
 
     def wait_for_cpus(self, cpus: int, timeout: float = 120.0) -> None:
-        """Until the cluster has ``cpus`` CPUs (its nodes have joined), or ``TimeoutError``."""
+        """Until the cluster has ``cpus`` CPUs (its nodes have joined): ``RuntimeError`` with its stderr's end as soon
+        as a node's ``ray start`` exits, ``TimeoutError`` with the last probe's answer when ``timeout`` runs out."""
         probe = f"import ray; ray.init(address={self.address!r}, log_to_driver=False); print(ray.cluster_resources().get('CPU', 0))"
-        deadline = time.time() + timeout
+        deadline, last = time.time() + timeout, "none answered"
         while time.time() < deadline:
+            for i, node in enumerate(self.nodes):
+                if node.poll() is not None:
+                    said = self._stderr(i).read_text(errors="replace").strip()[-2000:] if self._stderr(i).exists() else ""
+                    raise RuntimeError(f"node {i} of the cluster at {self.address} exited ({node.returncode}) before the "
+                                       f"cluster had {cpus} CPUs: {said or 'it said nothing'}")  # fmt: skip
             try:
                 done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
                                       timeout=max(1.0, min(60.0, deadline - time.time())), env=self.env)  # fmt: skip
             except subprocess.TimeoutExpired:  # a probe that hangs (a head still starting on a busy machine): again
+                last = "it hung"
                 continue
             if done.returncode == 0 and done.stdout.split() and float(done.stdout.split()[-1]) >= cpus:
                 return
+            last = (done.stdout + done.stderr).strip()[-500:] or f"exit status {done.returncode}"
             time.sleep(1.0)
-        raise TimeoutError(f"the cluster at {self.address} did not reach {cpus} CPUs within {timeout:.0f} s")
+        raise TimeoutError(f"the cluster at {self.address} did not reach {cpus} CPUs within {timeout:.0f} s "
+                           f"(the last probe: {last})")  # fmt: skip
 
     def processes(self, node: int) -> set[int]:
         """The processes of node ``node`` (0: the head) but its workers."""
