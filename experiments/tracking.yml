@@ -197,6 +197,8 @@
 #   back to -175.0..-186.9 over 250-300 as the rates near 0. No closer to NMPC than precision0.25's plateau.
 # - mpqdpg-n2-...-pre1e-3-critic800: the chosen configuration with critics of 800-600 (the actors 400-300), at 1.9x
 #   the wall time: 1.03, 0.93 (best -183.5 at 120, -168.4 at 140); no closer to NMPC. Not kept.
+# - mpqdpg-n2-...-precision0.5-pre3e-4: the pre-tanh penalty at a third of the chosen weight: 0.94, 1.04 (best -172.5
+#   at 130, -177.1 at 140); seed 1, whose actors saturated without the penalty, learns. Not kept.
 # - mpqdpg-n4-...-pre1e-3-mirror-utd2: n = 4 under RT2's chosen configuration: 0.96 (best -602.0 at 120), 1.23 (still
 #   improving: -701.2 at 150), 1.64; behind n = 2 on every seed, as on RT1.
 # - ddpg-gamma0.98-precision0.5: DDPG with the discount of MPQ-DPG's chosen configuration, for a comparison of
