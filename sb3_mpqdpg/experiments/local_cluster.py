@@ -64,13 +64,10 @@ class LocalCluster:
                     self._start(i)
                     self.wait_for_cpus((i + 1) * cpus_per_node)
                 return
-            except (TimeoutError, RuntimeError):  # a node that did not come up: again on fresh ports, once
+            except BaseException as exc:
                 self.stop()
-                if not tries_left:
+                if not tries_left or not isinstance(exc, (TimeoutError, RuntimeError)):  # else: a node did not come up
                     raise
-            except BaseException:
-                self.stop()
-                raise
 
     def _stderr(self, i: int) -> Path:
         return self.temp / f"node{i}.err"
@@ -93,7 +90,7 @@ class LocalCluster:
         while time.time() < deadline:
             for i, node in enumerate(self.nodes):
                 if node.poll() is not None:
-                    said = self._stderr(i).read_text(errors="replace").strip()[-2000:] if self._stderr(i).exists() else ""
+                    said = self._stderr(i).read_text(errors="replace").strip()[-2000:]  # written from _start on
                     raise RuntimeError(f"node {i} of the cluster at {self.address} exited ({node.returncode}) before the "
                                        f"cluster had {cpus} CPUs: {said or 'it said nothing'}")  # fmt: skip
             try:
